@@ -1,0 +1,61 @@
+/*
+** atomic_file.c - whole-file writes by rename, and mkdir -p.
+*/
+#define _POSIX_C_SOURCE 200809L
+
+#include "atomic_file.h"
+
+#include <errno.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+
+int atomic_open(atomic_file *af, const char *path)
+{
+    if (strlen(path) >= sizeof af->path) {
+        errno = ENAMETOOLONG;
+        return 0;
+    }
+    strcpy(af->path, path);
+    snprintf(af->tmp, sizeof af->tmp, "%s.tmp", path);
+    af->f = fopen(af->tmp, "wb");
+    return af->f != NULL;
+}
+
+int atomic_commit(atomic_file *af)
+{
+    int ok = !ferror(af->f);
+    ok = (fclose(af->f) == 0) && ok;
+    af->f = NULL;
+    if (ok && rename(af->tmp, af->path) == 0)
+        return 1;
+    remove(af->tmp);
+    return 0;
+}
+
+void atomic_abort(atomic_file *af)
+{
+    fclose(af->f);
+    af->f = NULL;
+    remove(af->tmp);
+}
+
+int make_dirs(const char *dir)
+{
+    char buf[1024];
+    size_t i, n = strlen(dir);
+    if (n == 0 || n >= sizeof buf) {
+        errno = ENAMETOOLONG;
+        return 0;
+    }
+    memcpy(buf, dir, n + 1);
+    for (i = 1; i <= n; i++) {
+        if (buf[i] != '/' && buf[i] != '\0')
+            continue;
+        buf[i] = '\0';
+        if (mkdir(buf, 0777) != 0 && errno != EEXIST)
+            return 0;
+        buf[i] = dir[i];
+    }
+    return 1;
+}

@@ -1,0 +1,26 @@
+/*
+** atomic_file.h - files that appear whole or not at all: written to
+** NAME.tmp, closed, then renamed over NAME.
+*/
+#ifndef SPH_CLI_ATOMIC_FILE_H
+#define SPH_CLI_ATOMIC_FILE_H
+
+#include <stdio.h>
+
+typedef struct atomic_file {
+    FILE *f;
+    char path[1024];
+    char tmp[1040];
+} atomic_file;
+
+/* Opens path.tmp for writing; returns 0 on failure (errno set). */
+int atomic_open(atomic_file *af, const char *path);
+/* Closes and renames into place; returns 0 if any write failed (the
+** temporary file is removed then). */
+int atomic_commit(atomic_file *af);
+/* Closes and removes the temporary file. */
+void atomic_abort(atomic_file *af);
+/* Creates dir and its parents (like mkdir -p); returns 0 on failure. */
+int make_dirs(const char *dir);
+
+#endif

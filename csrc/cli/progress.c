@@ -1,0 +1,61 @@
+/*
+** progress.c - the terminal progress bar.
+*/
+#define _POSIX_C_SOURCE 200809L
+
+#include "progress.h"
+
+#include <unistd.h>
+
+#define BAR_WIDTH 28
+
+void progress_init(progress *p, FILE *out, int enabled, double now)
+{
+    p->out = (enabled && isatty(fileno(out))) ? out : NULL;
+    p->start_wall = now;
+    p->last_draw = -1.0;
+    p->drawn = 0;
+}
+
+static void clock_text(char *buf, size_t n, double s)
+{
+    long t = s > 0 && s < 1e7 ? (long)(s + 0.5) : 0;
+    if (t >= 3600)
+        snprintf(buf, n, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
+    else
+        snprintf(buf, n, "%ld:%02ld", t / 60, t % 60);
+}
+
+void progress_update(progress *p, double now, double fraction,
+                     double sim_time, double end_time, int64_t steps)
+{
+    char bar[BAR_WIDTH + 1], eta[32];
+    double elapsed = now - p->start_wall;
+    int i, filled;
+    if (!p->out || (p->last_draw >= 0 && now - p->last_draw < 0.1))
+        return;
+    p->last_draw = now;
+    fraction = fraction < 0 ? 0 : fraction > 1 ? 1 : fraction;
+    filled = (int)(fraction * BAR_WIDTH);
+    for (i = 0; i < BAR_WIDTH; i++)
+        bar[i] = i < filled ? '#' : '.';
+    bar[BAR_WIDTH] = '\0';
+    if (fraction > 0)
+        clock_text(eta, sizeof eta, elapsed * (1.0 - fraction) / fraction);
+    else
+        snprintf(eta, sizeof eta, "?");
+    fprintf(p->out, "\r%3d%% [%s] t %.4g/%.4g s  step %lld  %.0f steps/s  "
+                    "ETA %s   ", (int)(100 * fraction), bar, sim_time,
+            end_time, (long long)steps, elapsed > 0 ? steps / elapsed : 0.0,
+            eta);
+    fflush(p->out);
+    p->drawn = 1;
+}
+
+void progress_done(progress *p)
+{
+    if (p->out && p->drawn) {
+        fprintf(p->out, "\r%*s\r", 90, "");
+        fflush(p->out);
+    }
+}

@@ -1,0 +1,26 @@
+/*
+** progress.h - a one-line progress bar on a terminal: simulated time,
+** steps per second and the time left.
+*/
+#ifndef SPH_CLI_PROGRESS_H
+#define SPH_CLI_PROGRESS_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+typedef struct progress {
+    FILE *out;         /* NULL: off */
+    double start_wall; /* s */
+    double last_draw;  /* s */
+    int drawn;
+} progress;
+
+/* Draws on out only when it is a terminal and enabled is set. */
+void progress_init(progress *p, FILE *out, int enabled, double now);
+/* fraction in [0, 1]; redraws at most ten times a second. */
+void progress_update(progress *p, double now, double fraction,
+                     double sim_time, double end_time, int64_t steps);
+/* Clears the line. */
+void progress_done(progress *p);
+
+#endif

@@ -1,0 +1,50 @@
+/*
+** stats_csv.c - the per-step statistics table.
+*/
+#include "stats_csv.h"
+
+#include <string.h>
+
+int stats_csv_open(stats_csv *c, const char *dir)
+{
+    memset(c, 0, sizeof *c);
+    snprintf(c->path, sizeof c->path, "%s/stats.csv", dir);
+    snprintf(c->part, sizeof c->part, "%s.part", c->path);
+    c->f = fopen(c->part, "w");
+    if (!c->f)
+        return 0;
+    fprintf(c->f, "step,time,dt,n_fluid,avg_density,max_density,"
+                  "min_density,avg_density_error,max_density_error,"
+                  "kinetic_energy,potential_energy,max_speed,"
+                  "max_acceleration,total_mass,momentum_x,momentum_y,"
+                  "momentum_z,wall_force_x,wall_force_y,wall_force_z\n");
+    return !ferror(c->f);
+}
+
+int stats_csv_row(stats_csv *c, sph_world *w)
+{
+    sph_stats s;
+    if (sph_world_stats(w, &s, sizeof s) != SPH_OK)
+        return 0;
+    fprintf(c->f,
+            "%lld,%.12g,%.12g,%lld,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,"
+            "%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n",
+            (long long)s.step, s.time, s.dt, (long long)s.n_fluid,
+            s.avg_density, s.max_density, s.min_density, s.avg_density_error,
+            s.max_density_error, s.kinetic_energy, s.potential_energy,
+            s.max_speed, s.max_acceleration, s.total_mass, s.momentum[0],
+            s.momentum[1], s.momentum[2], s.wall_force[0], s.wall_force[1],
+            s.wall_force[2]);
+    return !ferror(c->f);
+}
+
+int stats_csv_close(stats_csv *c)
+{
+    int ok;
+    if (!c->f)
+        return 1;
+    ok = !ferror(c->f);
+    ok = (fclose(c->f) == 0) && ok;
+    c->f = NULL;
+    return ok && rename(c->part, c->path) == 0;
+}

@@ -1,0 +1,26 @@
+/*
+** stats_csv.h - stats.csv: one row per step (or per output.stats_interval
+** steps) of simulated quantities only, so two runs of a scene give the same
+** bytes for any thread count. Written as stats.csv.part and renamed when the
+** run ends, so a stats.csv on disk is always complete.
+*/
+#ifndef SPH_CLI_STATS_CSV_H
+#define SPH_CLI_STATS_CSV_H
+
+#include "atomic_file.h"
+#include "sph.h"
+
+typedef struct stats_csv {
+    FILE *f;
+    char path[1024];
+    char part[1040];
+} stats_csv;
+
+/* Creates dir/stats.csv.part with the header row; 0 on failure. */
+int stats_csv_open(stats_csv *c, const char *dir);
+/* Appends the world's current statistics; 0 on a write error. */
+int stats_csv_row(stats_csv *c, sph_world *w);
+/* Closes and renames to stats.csv; 0 on failure. */
+int stats_csv_close(stats_csv *c);
+
+#endif

@@ -1,0 +1,33 @@
+/*
+** vtk_writer.h - ParaView output: one VTK XML PolyData file (.vtp) per
+** frame with point fields density, pressure, velocity and id, the boundary
+** particles once in boundary.vtp, and a .pvd series that lists every frame
+** with its simulated time (the boundary as part 1 of each time).
+*/
+#ifndef SPH_CLI_VTK_WRITER_H
+#define SPH_CLI_VTK_WRITER_H
+
+#include "sph.h"
+
+#include <stdint.h>
+
+typedef struct vtk_series {
+    char dir[1024];
+    int boundary;      /* boundary.vtp exists and is listed */
+    int32_t frames;    /* frames written */
+    int32_t cap;
+    double *times;     /* simulated time of each frame */
+    double *buf;       /* scratch for reads, 3 doubles per particle */
+    float *fbuf;       /* scratch for the float32 arrays */
+    int64_t buf_n;     /* particles the scratch holds */
+} vtk_series;
+
+/* Prepares a series in dir (which exists). Returns 0 when out of memory. */
+int vtk_series_init(vtk_series *s, const char *dir);
+void vtk_series_free(vtk_series *s);
+/* Writes boundary.vtp. Returns 0 on an I/O error (errno set). */
+int vtk_write_boundary(vtk_series *s, sph_world *w);
+/* Writes the next fluid frame and rewrites the .pvd; 0 on an I/O error. */
+int vtk_write_frame(vtk_series *s, sph_world *w);
+
+#endif

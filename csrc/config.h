@@ -1,0 +1,46 @@
+/*
+** config.h - internal build settings shared by every library source.
+*/
+#ifndef SPH_CONFIG_H
+#define SPH_CONFIG_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+/* Floating type of the particle state inside the solver. The ABI always
+** speaks double; building with -DSPH_REAL_FLOAT switches the state to float
+** (make bench measures both). */
+#ifdef SPH_REAL_FLOAT
+typedef float sph_real;
+#else
+typedef double sph_real;
+#endif
+
+/* Functions shared between library files but not exported. */
+#if defined(__GNUC__)
+#define SPH_INTERNAL __attribute__((visibility("hidden")))
+#else
+#define SPH_INTERNAL
+#endif
+
+/* OpenMP pragmas that vanish in a serial build (make OPENMP=0). */
+#define SPH_PRAGMA_(x) _Pragma(#x)
+#ifdef _OPENMP
+#define SPH_OMP(x) SPH_PRAGMA_(omp x)
+#else
+#define SPH_OMP(x)
+#endif
+/* SIMD hints are honoured by -fopenmp-simd in serial builds too. */
+#define SPH_SIMD(x) SPH_PRAGMA_(omp simd x)
+
+/* Particles per reduction block. Sums are formed per block in index order,
+** then over blocks in block order, so they do not depend on the thread
+** count (STYLE.md rule 9). */
+#define SPH_BLOCK 256
+
+/* Largest particle count: indices are int32_t. */
+#define SPH_MAX_PARTICLES 2000000000
+
+#define SPH_PI 3.14159265358979323846
+
+#endif /* SPH_CONFIG_H */

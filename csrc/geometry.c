@@ -1,0 +1,217 @@
+/*
+** geometry.c - lattice sampling. Particles sit at the centres of the cells
+** of an h-lattice, min + (i + 1/2) h, so that a block of n cells holds n
+** particles, each owning the volume h^d (mass rho0 h^d, report 2.1), and
+** the first wall layer lies one spacing from the nearest fluid particle.
+*/
+#include "geometry.h"
+
+#include <math.h>
+
+/* Tolerance for lengths that should be whole multiples of h. */
+#define LATTICE_EPS 1e-6
+
+/* Particles along one axis of [lo, hi]. */
+static int64_t cells_along(double lo, double hi, double h)
+{
+    double n = floor((hi - lo) / h + LATTICE_EPS);
+    return n > 0 ? (int64_t)n : 0;
+}
+
+/* Where generated particles go; arrays NULL while only counting. */
+typedef struct sink {
+    sph_real *const *x;
+    sph_real *const *v;
+    int32_t dim;
+    int64_t n;
+} sink;
+
+static void emit(sink *k, const double *p, const double *vel)
+{
+    int32_t a;
+    if (k->x)
+        for (a = 0; a < k->dim; a++) {
+            k->x[a][k->n] = (sph_real)p[a];
+            if (k->v)
+                k->v[a][k->n] = (sph_real)(vel ? vel[a] : 0.0);
+        }
+    k->n++;
+}
+
+static int inside_box(const sph_scene_box *b, const double *p, int32_t dim)
+{
+    int32_t a;
+    for (a = 0; a < dim; a++)
+        if (p[a] < b->min[a] || p[a] > b->max[a])
+            return 0;
+    return 1;
+}
+
+static int inside_obstacle(const sph_scene *s, const double *p)
+{
+    int32_t i;
+    for (i = 0; i < s->obstacle_count; i++)
+        if (inside_box(&s->obstacles[i], p, s->dimension))
+            return 1;
+    return 0;
+}
+
+/* Fills a box with lattice points; fluid skips points inside obstacles. */
+static void fill_box(const sph_scene *s, const sph_scene_box *b,
+                     const double *vel, int skip_obstacles, sink *k)
+{
+    int64_t n[3] = {1, 1, 1}, i[3];
+    double p[3] = {0, 0, 0}, h = s->spacing;
+    int32_t a;
+    for (a = 0; a < s->dimension; a++)
+        n[a] = cells_along(b->min[a], b->max[a], h);
+    for (i[2] = 0; i[2] < n[2]; i[2]++)
+        for (i[1] = 0; i[1] < n[1]; i[1]++)
+            for (i[0] = 0; i[0] < n[0]; i[0]++) {
+                for (a = 0; a < s->dimension; a++)
+                    p[a] = b->min[a] + ((double)i[a] + 0.5) * h;
+                if (skip_obstacles && inside_obstacle(s, p))
+                    continue;
+                emit(k, p, vel);
+            }
+}
+
+/* Particles inside the container along axis a (exact on a periodic axis,
+** whose length is a multiple of h). */
+static int64_t inside_along(const sph_scene *s, int32_t a)
+{
+    double lo = s->container_min[a], hi = s->container_max[a];
+    if (s->periodic[a])
+        return (int64_t)floor((hi - lo) / s->spacing + 0.5);
+    return cells_along(lo, hi, s->spacing);
+}
+
+/* Container walls: the points of the lattice of the outer box (the inside
+** padded by the wall layers on non-periodic axes) that are not inside. */
+static void fill_walls(const sph_scene *s, sink *k)
+{
+    int32_t dim = s->dimension, a;
+    int64_t n[3] = {1, 1, 1}, i[3], inner[3] = {1, 1, 1};
+    double h = s->spacing;
+    double p[3] = {0, 0, 0};
+
+    for (a = 0; a < dim; a++) {
+        inner[a] = inside_along(s, a);
+        n[a] = inner[a] + (s->periodic[a] ? 0 : 2 * s->layers);
+    }
+    if (!k->x) { /* counting: outer lattice minus inside */
+        int64_t outer = 1, in = 1;
+        for (a = 0; a < dim; a++)
+            outer *= n[a], in *= inner[a];
+        k->n += outer - in;
+        return;
+    }
+    for (i[2] = 0; i[2] < n[2]; i[2]++)
+        for (i[1] = 0; i[1] < n[1]; i[1]++)
+            for (i[0] = 0; i[0] < n[0]; i[0]++) {
+                int wall = 0;
+                for (a = 0; a < dim; a++) {
+                    int64_t j = i[a];
+                    int32_t layers = s->periodic[a] ? 0 : s->layers;
+                    double lo = s->container_min[a], hi = s->container_max[a];
+                    if (j < layers) {
+                        p[a] = lo - (double)(layers - j - 0.5) * h;
+                        wall = 1;
+                    } else if (j < layers + inner[a]) {
+                        p[a] = lo + ((double)(j - layers) + 0.5) * h;
+                    } else {
+                        p[a] = hi + ((double)(j - layers - inner[a]) + 0.5) * h;
+                        wall = 1;
+                    }
+                }
+                if (wall)
+                    emit(k, p, NULL);
+            }
+}
+
+static void fill_fluid(const sph_scene *s, sink *k)
+{
+    int32_t i;
+    for (i = 0; i < s->block_count; i++)
+        fill_box(s, &s->blocks[i], s->blocks[i].velocity, 1, k);
+    for (i = 0; i < s->particle_count; i++)
+        emit(k, s->particles[i].position, s->particles[i].velocity);
+}
+
+static void fill_boundary(const sph_scene *s, sink *k)
+{
+    int32_t i;
+    fill_walls(s, k);
+    for (i = 0; i < s->obstacle_count; i++)
+        fill_box(s, &s->obstacles[i], NULL, 0, k);
+}
+
+void sph__geometry_bound(const sph_scene *s, double *n_fluid,
+                         double *n_boundary)
+{
+    int32_t i, a;
+    double f = s->particle_count, outer = 1, in = 1, b;
+    for (i = 0; i < s->block_count; i++) {
+        double c = 1;
+        for (a = 0; a < s->dimension; a++)
+            c *= floor((s->blocks[i].max[a] - s->blocks[i].min[a]) /
+                           s->spacing + LATTICE_EPS);
+        f += c;
+    }
+    for (a = 0; a < s->dimension; a++) {
+        double inside = floor((s->container_max[a] - s->container_min[a]) /
+                                  s->spacing + LATTICE_EPS);
+        double layers = s->periodic[a] ? 0 : s->layers;
+        outer *= inside + 2 * layers;
+        in *= inside;
+    }
+    b = outer - in;
+    for (i = 0; i < s->obstacle_count; i++) {
+        double c = 1;
+        for (a = 0; a < s->dimension; a++)
+            c *= floor((s->obstacles[i].max[a] - s->obstacles[i].min[a]) /
+                           s->spacing + LATTICE_EPS);
+        b += c;
+    }
+    *n_fluid = f;
+    *n_boundary = b;
+}
+
+void sph__geometry_count(const sph_scene *s, int64_t *n_fluid,
+                         int64_t *n_boundary)
+{
+    sink k = {NULL, NULL, 0, 0};
+    k.dim = s->dimension;
+    fill_fluid(s, &k);
+    *n_fluid = k.n;
+    k.n = 0;
+    fill_boundary(s, &k);
+    *n_boundary = k.n;
+}
+
+void sph__geometry_fill(const sph_scene *s, sph_real *const x[3],
+                        sph_real *const v[3], sph_real *const bx[3])
+{
+    sink k;
+    k.dim = s->dimension;
+    k.x = x;
+    k.v = v;
+    k.n = 0;
+    fill_fluid(s, &k);
+    k.x = bx;
+    k.v = NULL;
+    k.n = 0;
+    fill_boundary(s, &k);
+}
+
+void sph__geometry_outer_box(const sph_scene *s, double lo[3], double hi[3])
+{
+    int32_t a;
+    for (a = 0; a < 3; a++) {
+        double pad = (a < s->dimension && !s->periodic[a])
+                         ? s->layers * s->spacing
+                         : 0.0;
+        lo[a] = a < s->dimension ? s->container_min[a] - pad : 0.0;
+        hi[a] = a < s->dimension ? s->container_max[a] + pad : 0.0;
+    }
+}

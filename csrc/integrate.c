@@ -1,0 +1,81 @@
+/*
+** integrate.c - symplectic Euler and the CFL time step.
+*/
+#include "integrate.h"
+
+#include <math.h>
+
+double sph__time_step(const sph_world *w)
+{
+    const sph_params *p = &w->p;
+    double dt = p->dt, nu = p->nu > p->nu_b ? p->nu : p->nu_b;
+    double vmax = sqrt(w->v2_max), amax = sqrt(w->a2_max);
+    if (!p->adaptive)
+        return dt;
+    /* CFL: information may cross at most lambda h per step, at the flow
+       speed and at the speed of sound; the force term bounds the step by
+       lambda sqrt(h / a_max) (Koschier et al. 2022, sec. 3.2, eq. 13-14);
+       viscous diffusion by 0.125 h^2 / nu (Morris et al. 1997, eq. 20). */
+    if (vmax > 0 && p->cfl * p->h / vmax < dt)
+        dt = p->cfl * p->h / vmax;
+    if (p->sound > 0 && p->cfl * p->h / p->sound < dt)
+        dt = p->cfl * p->h / p->sound;
+    if (amax > 0 && p->cfl * sqrt(p->h / amax) < dt)
+        dt = p->cfl * sqrt(p->h / amax);
+    if (nu > 0 && 0.125 * p->h * p->h / nu < dt)
+        dt = 0.125 * p->h * p->h / nu;
+    return dt;
+}
+
+void sph__integrate(sph_world *w, double dt)
+{
+    const sph_params *p = &w->p;
+    const int32_t n = w->n, nblocks = w->nblocks, dim = p->dim;
+    const sph_real sdt = (sph_real)dt;
+    int32_t blk;
+
+    SPH_OMP(parallel for num_threads(w->threads) schedule(static))
+    for (blk = 0; blk < nblocks; blk++) {
+        int32_t begin = blk * SPH_BLOCK, i, a;
+        int32_t end = begin + SPH_BLOCK < n ? begin + SPH_BLOCK : n;
+        double *part = w->partial + (size_t)blk * RED_COUNT;
+        double ke = 0, pe = 0, v2max = 0, mom[3] = {0, 0, 0};
+        int32_t bad = -1;
+        for (i = begin; i < end; i++) {
+            double v2 = 0, gx = 0;
+            int ok = 1;
+            for (a = 0; a < dim; a++) {
+                sph_real va = w->v[a][i] + sdt * w->a[a][i];
+                sph_real xa = w->x[a][i] + sdt * va;
+                if (p->periodic[a]) {
+                    /* wrap into [lo, hi); a particle may not cross more
+                       than one period in a step */
+                    if (xa < (sph_real)p->lo[a])
+                        xa += (sph_real)(p->hi[a] - p->lo[a]);
+                    else if (xa >= (sph_real)p->hi[a])
+                        xa -= (sph_real)(p->hi[a] - p->lo[a]);
+                }
+                /* written so that NaN fails too */
+                if (!(xa >= (sph_real)p->lo[a] && xa <= (sph_real)p->hi[a]))
+                    ok = 0;
+                w->v[a][i] = va;
+                w->x[a][i] = xa;
+                v2 += (double)va * va;
+                gx += p->gravity[a] * (double)xa;
+                mom[a] += (double)va;
+            }
+            if (!ok && (bad < 0 || w->id[i] < bad))
+                bad = w->id[i];
+            ke += v2;
+            pe -= gx;
+            v2max = v2 > v2max ? v2 : v2max;
+        }
+        part[RED_KE] = 0.5 * p->mass * ke;
+        part[RED_PE] = p->mass * pe;
+        part[RED_V2_MAX] = v2max;
+        part[RED_MOM_X] = p->mass * mom[0];
+        part[RED_MOM_Y] = p->mass * mom[1];
+        part[RED_MOM_Z] = p->mass * mom[2];
+        part[RED_BAD] = bad;
+    }
+}

@@ -1,0 +1,77 @@
+/*
+** kernel.h - the cubic spline kernel of the reference report, eq. (2.3),
+** and its gradient, eq. (2.4), with support 2h (Monaghan 1992; Koschier et
+** al. 2022, sec. 2).
+**
+**     W(q) = alpha * { (2-q)^3 - 4(1-q)^3   0 <= q < 1
+**                    { (2-q)^3              1 <= q < 2
+**                    { 0                    q >= 2,       q = |x_ij| / h
+**
+** alpha = 5 / (14 pi h^2) in 2-D and 1 / (4 pi h^3) in 3-D normalise W to
+** unit integral (report 3.1.1, eq. 3.1).
+**
+** Written branch-free with t1 = max(2-q, 0), t2 = max(1-q, 0):
+**     W = alpha (t1^3 - 4 t2^3),  dW/dq = alpha (-3 t1^2 + 12 t2^2),
+** which equals (2.3) on each interval and lets the pair loops vectorise.
+**
+** Gradient (2.4): grad_i W_ij = dW/dr * x_ij / |x_ij|, dW/dr = (1/h) dW/dq,
+** x_ij = x_i - x_j. (The report prints the prefactor as 1/(6h^2); its
+** worked values in 3.2.1, e.g. grad W = (3 alpha / h, 0) for x_ij = (-h, 0),
+** are those of dW/dr = (alpha/h) dW/dq used here.) Since dW/dq = -12q + 9q^2
+** near 0, (dW/dq)/q = -12 + 9q stays finite, so grad W = (alpha/h^2)
+** ((dW/dq)/q) x_ij needs no special case at r = 0.
+*/
+#ifndef SPH_KERNEL_H
+#define SPH_KERNEL_H
+
+#include "config.h"
+
+#include <math.h>
+
+/* Normalisation alpha for dimension dim and smoothing length h. */
+static inline double sph_kernel_alpha(int dim, double h)
+{
+    return dim == 2 ? 5.0 / (14.0 * SPH_PI * h * h)
+                    : 1.0 / (4.0 * SPH_PI * h * h * h);
+}
+
+/* W(q) / alpha. */
+static inline double sph_kernel_shape(double q)
+{
+    double t1 = 2.0 - q, t2 = 1.0 - q;
+    t1 = t1 > 0.0 ? t1 : 0.0;
+    t2 = t2 > 0.0 ? t2 : 0.0;
+    return t1 * t1 * t1 - 4.0 * t2 * t2 * t2;
+}
+
+/* (dW/dq) / alpha. */
+static inline double sph_kernel_dshape(double q)
+{
+    double t1 = 2.0 - q, t2 = 1.0 - q;
+    t1 = t1 > 0.0 ? t1 : 0.0;
+    t2 = t2 > 0.0 ? t2 : 0.0;
+    return -3.0 * t1 * t1 + 12.0 * t2 * t2;
+}
+
+/* W(r) for a distance r >= 0. */
+static inline double sph_kernel_w(int dim, double h, double r)
+{
+    return sph_kernel_alpha(dim, h) * sph_kernel_shape(r / h);
+}
+
+/* grad_i W_ij for x_ij = x_i - x_j (dim components) into g. */
+static inline void sph_kernel_grad(int dim, double h, const double *xij,
+                                   double *g)
+{
+    double r2 = 0.0, q, f;
+    int a;
+    for (a = 0; a < dim; a++)
+        r2 += xij[a] * xij[a];
+    q = sqrt(r2) / h;
+    f = q > 0.0 ? sph_kernel_dshape(q) / q : 0.0;
+    f *= sph_kernel_alpha(dim, h) / (h * h);
+    for (a = 0; a < dim; a++)
+        g[a] = f * xij[a];
+}
+
+#endif /* SPH_KERNEL_H */

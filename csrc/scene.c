@@ -1,0 +1,724 @@
+/*
+** scene.c - the scene format: one table lists every key with its type,
+** default, range, unit and meaning. The table drives parsing, validation,
+** defaults, sph_world_get_number and the documentation (sph_scene_key).
+*/
+#include "scene.h"
+#include "ini.h"
+#include "sph.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef enum key_type {
+    KT_NUMBER,
+    KT_INTEGER,
+    KT_VECTOR,
+    KT_BOOL,
+    KT_AXES
+} key_type;
+
+typedef struct key_spec {
+    const char *section, *key;
+    key_type type;
+    const char *def;     /* default in scene syntax; NULL: required or derived */
+    double lo, hi;       /* allowed range */
+    unsigned char lo_open, hi_open;
+    const char *range, *unit, *doc;
+    size_t offset;       /* into sph_scene, or into the item of a repeatable
+                            section */
+} key_spec;
+
+#define INF HUGE_VAL
+#define SIM(f) offsetof(sph_scene, f)
+#define BOX(f) offsetof(sph_scene_box, f)
+#define PART(f) offsetof(sph_scene_particle, f)
+
+static const key_spec KEYS[] = {
+    {"simulation", "dimension", KT_INTEGER, NULL, 2, 3, 0, 0, "2 or 3", "",
+     "Space dimension.", SIM(dimension)},
+    {"simulation", "spacing", KT_NUMBER, NULL, 0, INF, 1, 0, "> 0", "m",
+     "Particle spacing h, also the smoothing length; the kernel support is "
+     "2h and the particle mass rho0 h^d.", SIM(spacing)},
+    {"simulation", "time_step", KT_NUMBER, NULL, 0, INF, 1, 0, "> 0", "s",
+     "Time step; with adaptive = true the largest step allowed.",
+     SIM(time_step)},
+    {"simulation", "end_time", KT_NUMBER, NULL, 0, INF, 1, 0, "> 0", "s",
+     "Simulated time at which a run stops.", SIM(end_time)},
+    {"simulation", "gravity", KT_VECTOR, "0 -9.81 0", 0, 0, 0, 0, "any",
+     "m/s^2",
+     "Gravity (any uniform body acceleration), d numbers; y is up.",
+     SIM(gravity)},
+    {"simulation", "adaptive", KT_BOOL, "false", 0, 1, 0, 0, "true/false", "",
+     "Choose dt each step from the CFL bounds (see cfl).", SIM(adaptive)},
+    {"simulation", "cfl", KT_NUMBER, "0.4", 0, 1, 1, 0, "(0, 1]", "",
+     "CFL number lambda: dt = min(lambda h/v_max, lambda h/c, "
+     "lambda sqrt(h/a_max), 0.125 h^2/nu, time_step).", SIM(cfl)},
+    {"simulation", "threads", KT_INTEGER, "0", 0, 4096, 0, 0, "0 to 4096", "",
+     "OpenMP threads; 0 = OpenMP default. The CLI's --threads overrides.",
+     SIM(threads)},
+
+    {"fluid", "density", KT_NUMBER, NULL, 0, INF, 1, 0, "> 0", "kg/m^3",
+     "Rest density rho0.", SIM(density)},
+    {"fluid", "stiffness", KT_NUMBER, NULL, 0, INF, 1, 0, "> 0", "Pa",
+     "Stiffness k of the state equation p = k((rho/rho0)^gamma - 1).",
+     SIM(stiffness)},
+    {"fluid", "viscosity", KT_NUMBER, NULL, 0, INF, 0, 0, ">= 0", "m^2/s",
+     "Kinematic viscosity nu of the Laplacian form (report 2.8).",
+     SIM(viscosity)},
+    {"fluid", "boundary_viscosity", KT_NUMBER, NULL, 0, INF, 0, 0, ">= 0",
+     "m^2/s",
+     "Viscosity between fluid and boundary particles (wall friction); "
+     "0 = free slip. Default: fluid.viscosity (no slip).",
+     SIM(boundary_viscosity)},
+    {"fluid", "exponent", KT_NUMBER, "1", 1, 10, 0, 0, "1 to 10", "",
+     "Tait exponent gamma; 1 is the report's state equation (2.10).",
+     SIM(exponent)},
+    {"fluid", "clamp_negative_pressure", KT_BOOL, "true", 0, 1, 0, 0,
+     "true/false", "",
+     "Set negative pressures to 0 (free surfaces without tension).",
+     SIM(clamp_negative_pressure)},
+
+    {"container", "min", KT_VECTOR, NULL, 0, 0, 0, 0, "below max", "m",
+     "Lower corner of the inside of the container (walls lie outside).",
+     SIM(container_min)},
+    {"container", "max", KT_VECTOR, NULL, 0, 0, 0, 0, "above min", "m",
+     "Upper corner of the inside of the container.", SIM(container_max)},
+    {"container", "layers", KT_INTEGER, "2", 2, 16, 0, 0, "2 to 16", "",
+     "Layers of boundary particles in each wall.", SIM(layers)},
+    {"container", "periodic", KT_AXES, "none", 0, 0, 0, 0,
+     "none, or axes from x y z", "",
+     "Axes without walls where particles wrap around (e.g. x); the "
+     "container length there must be a multiple of spacing, >= 6 spacings.",
+     SIM(periodic)},
+
+    {"fluid_block", "min", KT_VECTOR, NULL, 0, 0, 0, 0, "inside container",
+     "m", "Lower corner of a block of fluid filled at spacing h.", BOX(min)},
+    {"fluid_block", "max", KT_VECTOR, NULL, 0, 0, 0, 0, "inside container",
+     "m", "Upper corner of the block.", BOX(max)},
+    {"fluid_block", "velocity", KT_VECTOR, "0 0 0", 0, 0, 0, 0, "any", "m/s",
+     "Initial velocity of the block's particles.", BOX(velocity)},
+
+    {"particle", "position", KT_VECTOR, NULL, 0, 0, 0, 0, "inside container",
+     "m", "Position of a single fluid particle.", PART(position)},
+    {"particle", "velocity", KT_VECTOR, "0 0 0", 0, 0, 0, 0, "any", "m/s",
+     "Initial velocity of the particle.", PART(velocity)},
+
+    {"obstacle", "min", KT_VECTOR, NULL, 0, 0, 0, 0, "inside the walls", "m",
+     "Lower corner of a solid box filled with boundary particles.",
+     BOX(min)},
+    {"obstacle", "max", KT_VECTOR, NULL, 0, 0, 0, 0, "inside the walls", "m",
+     "Upper corner of the box (at least one spacing thick).", BOX(max)},
+
+    {"output", "frame_interval", KT_NUMBER, "0.02", 0, INF, 0, 0, ">= 0", "s",
+     "Simulated time between VTK frames; 0 = first and last frame only.",
+     SIM(frame_interval)},
+    {"output", "stats_interval", KT_INTEGER, "1", 1, 1e9, 0, 0, ">= 1",
+     "steps", "Steps between rows of stats.csv.", SIM(stats_interval)},
+    {"output", "boundary", KT_BOOL, "true", 0, 1, 0, 0, "true/false", "",
+     "Write the boundary particles to boundary.vtp.", SIM(write_boundary)},
+};
+
+#define KEY_COUNT ((int32_t)(sizeof KEYS / sizeof KEYS[0]))
+
+typedef struct section_spec {
+    const char *name;
+    int repeatable;
+    int required;
+} section_spec;
+
+static const section_spec SECTIONS[] = {
+    {"simulation", 0, 1}, {"fluid", 0, 1},      {"container", 0, 1},
+    {"output", 0, 0},     {"fluid_block", 1, 0}, {"particle", 1, 0},
+    {"obstacle", 1, 0},
+};
+
+#define SECTION_COUNT ((int32_t)(sizeof SECTIONS / sizeof SECTIONS[0]))
+
+static const section_spec *find_section(const char *name)
+{
+    int32_t i;
+    for (i = 0; i < SECTION_COUNT; i++)
+        if (strcmp(SECTIONS[i].name, name) == 0)
+            return &SECTIONS[i];
+    return NULL;
+}
+
+static int32_t find_key(const char *section, const char *key)
+{
+    int32_t i;
+    for (i = 0; i < KEY_COUNT; i++)
+        if (strcmp(KEYS[i].section, section) == 0 &&
+            strcmp(KEYS[i].key, key) == 0)
+            return i;
+    return -1;
+}
+
+/* Lists the keys of a section into buf: "a, b, c". */
+static void key_list(const char *section, char *buf, size_t size)
+{
+    int32_t i;
+    size_t used = 0;
+    buf[0] = '\0';
+    for (i = 0; i < KEY_COUNT; i++) {
+        if (strcmp(KEYS[i].section, section) != 0)
+            continue;
+        used += (size_t)snprintf(buf + used, used < size ? size - used : 0,
+                                 "%s%s", used ? ", " : "", KEYS[i].key);
+    }
+}
+
+/* ---- values ----------------------------------------------------------- */
+
+typedef struct parse_ctx {
+    const sph_ini *ini;
+    sph_error *err;
+    int32_t dimension;
+} parse_ctx;
+
+static int parse_double(const char *s, double *out)
+{
+    char *end;
+    errno = 0;
+    *out = strtod(s, &end);
+    return end != s && *end == '\0' && errno != ERANGE && isfinite(*out);
+}
+
+static int in_range(const key_spec *k, double v)
+{
+    if (k->lo_open ? !(v > k->lo) : !(v >= k->lo))
+        return 0;
+    if (k->hi_open ? !(v < k->hi) : !(v <= k->hi))
+        return 0;
+    return 1;
+}
+
+static int parse_bool(const char *s, int32_t *out)
+{
+    static const char *const yes[] = {"true", "yes", "on", "1"};
+    static const char *const no[] = {"false", "no", "off", "0"};
+    size_t i;
+    for (i = 0; i < 4; i++) {
+        if (strcmp(s, yes[i]) == 0)
+            return *out = 1, 1;
+        if (strcmp(s, no[i]) == 0)
+            return *out = 0, 1;
+    }
+    return 0;
+}
+
+/* Space-separated numbers: exactly dim of them, or (lenient, for defaults)
+** at least dim, of which the first dim count. */
+static int parse_vector(const char *s, int32_t dim, int lenient, double *out)
+{
+    int32_t n = 0;
+    char *end;
+    out[0] = out[1] = out[2] = 0.0;
+    for (;;) {
+        double v;
+        while (*s == ' ' || *s == '\t' || *s == ',')
+            s++;
+        if (*s == '\0')
+            break;
+        errno = 0;
+        v = strtod(s, &end);
+        if (end == s || errno == ERANGE || !isfinite(v))
+            return 0;
+        if (*end != '\0' && *end != ' ' && *end != '\t' && *end != ',')
+            return 0;
+        if (n < 3)
+            out[n] = v;
+        n++;
+        s = end;
+    }
+    if (lenient)
+        return n >= dim;
+    if (n != dim)
+        return 0;
+    return 1;
+}
+
+static int parse_axes(const char *s, int32_t dim, int32_t *out)
+{
+    out[0] = out[1] = out[2] = 0;
+    if (strcmp(s, "none") == 0)
+        return 1;
+    for (; *s; s++) {
+        int axis;
+        if (*s == ' ')
+            continue;
+        axis = *s - 'x';
+        if (axis < 0 || axis >= dim || out[axis])
+            return 0;
+        out[axis] = 1;
+    }
+    return 1;
+}
+
+/* Parses value into base + k->offset; where/name describe it in messages. */
+static int32_t parse_value(parse_ctx *c, const key_spec *k, const char *value,
+                           int is_default, const char *where, void *base)
+{
+    char *field = (char *)base + k->offset;
+    sph_error *err = c->err;
+    double d;
+    int32_t i32;
+    char *end;
+    long l;
+
+    switch (k->type) {
+    case KT_NUMBER:
+        if (!parse_double(value, &d))
+            return sph__fail(err, SPH_ERROR_VALUE,
+                             "%s: %s.%s: expected a number, got '%s'", where,
+                             k->section, k->key, value);
+        if (!in_range(k, d))
+            return sph__fail(err, SPH_ERROR_RANGE,
+                             "%s: %s.%s = %s: out of range (must be %s)",
+                             where, k->section, k->key, value, k->range);
+        memcpy(field, &d, sizeof d);
+        return SPH_OK;
+    case KT_INTEGER:
+        errno = 0;
+        l = strtol(value, &end, 10);
+        if (end == value || *end != '\0' || errno == ERANGE)
+            return sph__fail(err, SPH_ERROR_VALUE,
+                             "%s: %s.%s: expected an integer, got '%s'",
+                             where, k->section, k->key, value);
+        if (!in_range(k, (double)l))
+            return sph__fail(err, SPH_ERROR_RANGE,
+                             "%s: %s.%s = %s: out of range (must be %s)",
+                             where, k->section, k->key, value, k->range);
+        i32 = (int32_t)l;
+        memcpy(field, &i32, sizeof i32);
+        return SPH_OK;
+    case KT_BOOL:
+        if (!parse_bool(value, &i32))
+            return sph__fail(err, SPH_ERROR_VALUE,
+                             "%s: %s.%s: expected true or false, got '%s'",
+                             where, k->section, k->key, value);
+        memcpy(field, &i32, sizeof i32);
+        return SPH_OK;
+    case KT_VECTOR: {
+        double v[3];
+        if (!parse_vector(value, c->dimension, is_default, v))
+            return sph__fail(err, SPH_ERROR_VALUE,
+                             "%s: %s.%s: expected %d space-separated "
+                             "numbers, got '%s'", where, k->section, k->key,
+                             c->dimension, value);
+        memcpy(field, v, sizeof v);
+        return SPH_OK;
+    }
+    case KT_AXES: {
+        int32_t axes[3];
+        if (!parse_axes(value, c->dimension, axes))
+            return sph__fail(err, SPH_ERROR_VALUE,
+                             "%s: %s.%s: expected none or axis letters among "
+                             "%s, got '%s'", where, k->section, k->key,
+                             c->dimension == 2 ? "x y" : "x y z", value);
+        memcpy(field, axes, sizeof axes);
+        return SPH_OK;
+    }
+    }
+    return SPH_OK;
+}
+
+static const sph_ini_entry *find_entry(const sph_ini *ini, int32_t section,
+                                       const char *key)
+{
+    int32_t i;
+    for (i = 0; i < ini->entry_count; i++)
+        if (ini->entries[i].section == section &&
+            strcmp(ini->entries[i].key, key) == 0)
+            return &ini->entries[i];
+    return NULL;
+}
+
+static int32_t find_instance(const sph_ini *ini, const char *name)
+{
+    int32_t i;
+    for (i = 0; i < ini->section_count; i++)
+        if (strcmp(ini->sections[i].name, name) == 0)
+            return i;
+    return -1;
+}
+
+static void section_where(const sph_ini *ini, int32_t s, char *buf,
+                          size_t size)
+{
+    if (s >= 0 && ini->sections[s].line > 0)
+        snprintf(buf, size, "%s:%d", ini->file, ini->sections[s].line);
+    else
+        snprintf(buf, size, "%s", ini->file);
+}
+
+/* Fills the keys of one section instance s (-1: absent) into base. */
+static int32_t read_section(parse_ctx *c, const char *name, int32_t s,
+                            void *base, char *where_out, sph_scene *scene)
+{
+    const sph_ini *ini = c->ini;
+    char where[SPH_WHERE_SIZE], swhere[SPH_WHERE_SIZE];
+    int32_t i, rc;
+
+    section_where(ini, s, swhere, sizeof swhere);
+    if (where_out)
+        snprintf(where_out, SPH_WHERE_SIZE, "%s", swhere);
+    for (i = 0; i < KEY_COUNT; i++) {
+        const key_spec *k = &KEYS[i];
+        const sph_ini_entry *e;
+        if (strcmp(k->section, name) != 0)
+            continue;
+        e = s >= 0 ? find_entry(ini, s, k->key) : NULL;
+        if (e) {
+            sph__ini_where(ini, e, where, sizeof where);
+            rc = parse_value(c, k, e->value, 0, where, base);
+            if (rc == SPH_OK && scene && k->offset == SIM(spacing))
+                snprintf(scene->spacing_where, SPH_WHERE_SIZE, "%s", where);
+        } else if (k->def) {
+            rc = parse_value(c, k, k->def, 1, swhere, base);
+        } else if (k->offset == SIM(boundary_viscosity) && scene) {
+            scene->boundary_viscosity = scene->viscosity;
+            rc = SPH_OK;
+        } else {
+            return sph__fail(c->err, SPH_ERROR_MISSING,
+                             "%s: [%s] lacks the required key '%s' (%s)",
+                             swhere, name, k->key, k->doc);
+        }
+        if (rc != SPH_OK)
+            return rc;
+        if (scene && (k->type == KT_NUMBER || k->type == KT_INTEGER ||
+                      k->type == KT_BOOL)) {
+            const char *field = (const char *)base + k->offset;
+            double d;
+            if (k->type == KT_NUMBER) {
+                memcpy(&d, field, sizeof d);
+            } else {
+                int32_t v;
+                memcpy(&v, field, sizeof v);
+                d = v;
+            }
+            scene->numbers[i] = d;
+        }
+    }
+    return SPH_OK;
+}
+
+/* Unknown sections and keys, repeated single sections, missing sections. */
+static int32_t check_names(const sph_ini *ini, sph_error *err)
+{
+    int32_t i;
+    char known[256];
+    for (i = 0; i < ini->section_count; i++) {
+        const sph_ini_section *s = &ini->sections[i];
+        const section_spec *spec = find_section(s->name);
+        char where[SPH_WHERE_SIZE];
+        section_where(ini, i, where, sizeof where);
+        if (!spec)
+            return sph__fail(err, SPH_ERROR_UNKNOWN_KEY,
+                             "%s: unknown section [%s] (known: simulation, "
+                             "fluid, container, output, fluid_block, "
+                             "particle, obstacle)", where, s->name);
+        if (!spec->repeatable && s->instance > 0)
+            return sph__fail(err, SPH_ERROR_DUPLICATE,
+                             "%s: section [%s] given twice (only "
+                             "fluid_block, particle and obstacle repeat)",
+                             where, s->name);
+    }
+    for (i = 0; i < ini->entry_count; i++) {
+        const sph_ini_entry *e = &ini->entries[i];
+        const char *section = ini->sections[e->section].name;
+        if (find_key(section, e->key) < 0) {
+            char where[SPH_WHERE_SIZE];
+            sph__ini_where(ini, e, where, sizeof where);
+            key_list(section, known, sizeof known);
+            return sph__fail(err, SPH_ERROR_UNKNOWN_KEY,
+                             "%s: %s.%s: unknown key (known in [%s]: %s)",
+                             where, section, e->key, section, known);
+        }
+    }
+    for (i = 0; i < SECTION_COUNT; i++)
+        if (SECTIONS[i].required && find_instance(ini, SECTIONS[i].name) < 0) {
+            key_list(SECTIONS[i].name, known, sizeof known);
+            return sph__fail(err, SPH_ERROR_MISSING,
+                             "%s: missing section [%s] (keys: %s)", ini->file,
+                             SECTIONS[i].name, known);
+        }
+    return SPH_OK;
+}
+
+/* ---- cross-key checks -------------------------------------------------- */
+
+static const char AXIS[] = "xyz";
+
+/* Relative tolerance for geometry that should line up with the lattice. */
+#define GEO_EPS 1e-6
+
+static int32_t check_box(const sph_scene *s, const sph_scene_box *b,
+                         const char *section, const double *lo,
+                         const double *hi, const char *space,
+                         sph_error *err)
+{
+    int32_t a;
+    double tol = GEO_EPS * s->spacing;
+    for (a = 0; a < s->dimension; a++) {
+        if (!(b->max[a] > b->min[a]))
+            return sph__fail(err, SPH_ERROR_RANGE,
+                             "%s: %s.max: %c = %g is not above min %g",
+                             b->where, section, AXIS[a], b->max[a],
+                             b->min[a]);
+        if ((b->max[a] - b->min[a]) / s->spacing < 1.0 - GEO_EPS)
+            return sph__fail(err, SPH_ERROR_RANGE,
+                             "%s: %s: thinner than one spacing along %c "
+                             "(%g < %g)", b->where, section, AXIS[a],
+                             b->max[a] - b->min[a], s->spacing);
+        if (b->min[a] < lo[a] - tol || b->max[a] > hi[a] + tol)
+            return sph__fail(err, SPH_ERROR_RANGE,
+                             "%s: %s: reaches outside %s along %c "
+                             "([%g, %g] not in [%g, %g])", b->where, section,
+                             space, AXIS[a], b->min[a], b->max[a], lo[a],
+                             hi[a]);
+    }
+    return SPH_OK;
+}
+
+static int boxes_overlap(const sph_scene_box *p, const sph_scene_box *q,
+                         int32_t dim, double tol)
+{
+    int32_t a;
+    for (a = 0; a < dim; a++)
+        if (p->max[a] <= q->min[a] + tol || q->max[a] <= p->min[a] + tol)
+            return 0;
+    return 1;
+}
+
+static int32_t cross_check(const sph_scene *s, const char *container_where,
+                           sph_error *err)
+{
+    int32_t a, i, j;
+    double outer_lo[3], outer_hi[3];
+    for (a = 0; a < s->dimension; a++) {
+        double len = s->container_max[a] - s->container_min[a];
+        if (!(len >= s->spacing * (1.0 - GEO_EPS)))
+            return sph__fail(err, SPH_ERROR_RANGE,
+                             "%s: container.max: inside must be at least one "
+                             "spacing long along %c (min %g, max %g)",
+                             container_where, AXIS[a], s->container_min[a],
+                             s->container_max[a]);
+        if (s->periodic[a]) {
+            double cells = len / s->spacing;
+            if (fabs(cells - floor(cells + 0.5)) > GEO_EPS * cells)
+                return sph__fail(err, SPH_ERROR_RANGE,
+                                 "%s: container.periodic: length %g along %c "
+                                 "is not a multiple of spacing %g",
+                                 container_where, len, AXIS[a], s->spacing);
+            if (cells < 6.0 - GEO_EPS)
+                return sph__fail(err, SPH_ERROR_RANGE,
+                                 "%s: container.periodic: length %g along %c "
+                                 "is under 6 spacings", container_where, len,
+                                 AXIS[a]);
+            outer_lo[a] = s->container_min[a];
+            outer_hi[a] = s->container_max[a];
+        } else {
+            outer_lo[a] = s->container_min[a] - s->layers * s->spacing;
+            outer_hi[a] = s->container_max[a] + s->layers * s->spacing;
+        }
+    }
+    if (s->block_count == 0 && s->particle_count == 0)
+        return sph__fail(err, SPH_ERROR_MISSING,
+                         "%s: no fluid: add a [fluid_block] or [particle] "
+                         "section", container_where);
+    for (i = 0; i < s->block_count; i++) {
+        int32_t rc = check_box(s, &s->blocks[i], "fluid_block",
+                               s->container_min, s->container_max,
+                               "the container", err);
+        if (rc != SPH_OK)
+            return rc;
+        for (j = 0; j < i; j++)
+            if (boxes_overlap(&s->blocks[i], &s->blocks[j], s->dimension,
+                              GEO_EPS * s->spacing))
+                return sph__fail(err, SPH_ERROR_RANGE,
+                                 "%s: fluid_block overlaps the fluid_block at "
+                                 "%s", s->blocks[i].where,
+                                 s->blocks[j].where);
+    }
+    for (i = 0; i < s->obstacle_count; i++) {
+        int32_t rc = check_box(s, &s->obstacles[i], "obstacle", outer_lo,
+                               outer_hi, "the container's walls", err);
+        if (rc != SPH_OK)
+            return rc;
+    }
+    for (i = 0; i < s->particle_count; i++)
+        for (a = 0; a < s->dimension; a++) {
+            double x = s->particles[i].position[a];
+            if (x < s->container_min[a] || x > s->container_max[a])
+                return sph__fail(err, SPH_ERROR_RANGE,
+                                 "%s: particle.position: %c = %g is outside "
+                                 "the container [%g, %g]",
+                                 s->particles[i].where, AXIS[a], x,
+                                 s->container_min[a], s->container_max[a]);
+        }
+    return SPH_OK;
+}
+
+/* ---- reading ----------------------------------------------------------- */
+
+static int32_t read_items(parse_ctx *c, sph_allocator *alloc,
+                          const char *name, size_t item_size, void **items,
+                          int32_t *count)
+{
+    const sph_ini *ini = c->ini;
+    int32_t i, n = 0, k = 0, rc;
+    char *array;
+    for (i = 0; i < ini->section_count; i++)
+        n += strcmp(ini->sections[i].name, name) == 0;
+    *count = 0;
+    *items = NULL;
+    if (n == 0)
+        return SPH_OK;
+    array = (char *)sph__calloc(alloc, (size_t)n, item_size);
+    if (!array)
+        return sph__fail(c->err, SPH_ERROR_NOMEM, "%s: out of memory",
+                         ini->file);
+    *items = array;
+    *count = n;
+    for (i = 0; i < ini->section_count; i++) {
+        char *item;
+        if (strcmp(ini->sections[i].name, name) != 0)
+            continue;
+        item = array + (size_t)k++ * item_size;
+        /* both item structs keep where[] at the same place: after the
+           vectors; ask the struct itself */
+        rc = read_section(c, name, i, item,
+                          item_size == sizeof(sph_scene_box)
+                              ? ((sph_scene_box *)(void *)item)->where
+                              : ((sph_scene_particle *)(void *)item)->where,
+                          NULL);
+        if (rc != SPH_OK)
+            return rc;
+    }
+    return SPH_OK;
+}
+
+int32_t sph__scene_read(sph_scene *scene, sph_allocator *alloc,
+                        const char *file, const char *text,
+                        const char *const *overrides, int32_t override_count,
+                        sph_error *err)
+{
+    sph_ini ini;
+    parse_ctx c;
+    int32_t i, rc, sim;
+    char container_where[SPH_WHERE_SIZE];
+    static const char *const singles[] = {"simulation", "fluid", "container",
+                                          "output"};
+
+    memset(scene, 0, sizeof *scene);
+    for (i = 0; i < (int32_t)(sizeof scene->numbers / sizeof(double)); i++)
+        scene->numbers[i] = NAN;
+    rc = sph__ini_parse(&ini, alloc, file, text, err);
+    ini.overrides = overrides;
+    for (i = 0; rc == SPH_OK && i < override_count; i++)
+        rc = sph__ini_override(&ini, overrides[i], i + 1, err);
+    if (rc == SPH_OK)
+        rc = check_names(&ini, err);
+    if (rc != SPH_OK)
+        goto done;
+
+    c.ini = &ini;
+    c.err = err;
+    c.dimension = 3;
+    /* the dimension decides how many numbers a vector has: read it first */
+    sim = find_instance(&ini, "simulation");
+    {
+        const sph_ini_entry *e = find_entry(&ini, sim, "dimension");
+        char where[SPH_WHERE_SIZE];
+        if (!e) {
+            section_where(&ini, sim, where, sizeof where);
+            rc = sph__fail(err, SPH_ERROR_MISSING,
+                           "%s: [simulation] lacks the required key "
+                           "'dimension' (%s)", where, KEYS[0].doc);
+            goto done;
+        }
+        sph__ini_where(&ini, e, where, sizeof where);
+        rc = parse_value(&c, &KEYS[0], e->value, 0, where, scene);
+        if (rc != SPH_OK)
+            goto done;
+        c.dimension = scene->dimension;
+    }
+    for (i = 0; i < 4; i++) {
+        rc = read_section(&c, singles[i], find_instance(&ini, singles[i]),
+                          scene, i == 2 ? container_where : NULL, scene);
+        if (rc != SPH_OK)
+            goto done;
+    }
+    rc = read_items(&c, alloc, "fluid_block", sizeof(sph_scene_box),
+                    (void **)&scene->blocks, &scene->block_count);
+    if (rc == SPH_OK)
+        rc = read_items(&c, alloc, "particle", sizeof(sph_scene_particle),
+                        (void **)&scene->particles, &scene->particle_count);
+    if (rc == SPH_OK)
+        rc = read_items(&c, alloc, "obstacle", sizeof(sph_scene_box),
+                        (void **)&scene->obstacles, &scene->obstacle_count);
+    if (rc == SPH_OK)
+        rc = cross_check(scene, container_where, err);
+done:
+    sph__ini_free(&ini);
+    if (rc != SPH_OK)
+        sph__scene_free(scene, alloc);
+    return rc;
+}
+
+void sph__scene_free(sph_scene *scene, sph_allocator *alloc)
+{
+    SPH_FREE(alloc, scene->blocks);
+    SPH_FREE(alloc, scene->particles);
+    SPH_FREE(alloc, scene->obstacles);
+    scene->block_count = scene->particle_count = scene->obstacle_count = 0;
+}
+
+int32_t sph__scene_number(const sph_scene *scene, const char *name,
+                          double *out)
+{
+    const char *dot = name ? strchr(name, '.') : NULL;
+    char section[32];
+    int32_t i;
+    size_t n;
+    if (!dot || (n = (size_t)(dot - name)) >= sizeof section)
+        return SPH_ERROR_ARGUMENT;
+    memcpy(section, name, n);
+    section[n] = '\0';
+    i = find_key(section, dot + 1);
+    if (i < 0 || isnan(scene->numbers[i]))
+        return SPH_ERROR_ARGUMENT;
+    *out = scene->numbers[i];
+    return SPH_OK;
+}
+
+int32_t sph_scene_key(int32_t index, sph_key_info *out)
+{
+    const key_spec *k;
+    const section_spec *s;
+    if (index < 0 || index >= KEY_COUNT || !out)
+        return SPH_ERROR_ARGUMENT;
+    k = &KEYS[index];
+    s = find_section(k->section);
+    out->section = k->section;
+    out->key = k->key;
+    switch (k->type) {
+    case KT_NUMBER: out->type = "number"; break;
+    case KT_INTEGER: out->type = "integer"; break;
+    case KT_VECTOR: out->type = "vector"; break;
+    case KT_BOOL: out->type = "bool"; break;
+    case KT_AXES: out->type = "axes"; break;
+    }
+    out->default_value = k->def;
+    if (!k->def && k->offset == SIM(boundary_viscosity))
+        out->default_value = "fluid.viscosity";
+    out->range = k->range;
+    out->unit = k->unit;
+    out->doc = k->doc;
+    out->repeatable = s ? s->repeatable : 0;
+    return SPH_OK;
+}

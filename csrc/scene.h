@@ -1,0 +1,73 @@
+/*
+** scene.h - the world definition read from a scene file: every key of the
+** format, checked for type and range, with defaults applied.
+*/
+#ifndef SPH_SCENE_H
+#define SPH_SCENE_H
+
+#include "alloc.h"
+#include "error.h"
+
+#define SPH_WHERE_SIZE 96
+
+typedef struct sph_scene_box {
+    double min[3], max[3];  /* m */
+    double velocity[3];     /* m/s, fluid blocks only */
+    char where[SPH_WHERE_SIZE]; /* location of the section, for messages */
+} sph_scene_box;
+
+typedef struct sph_scene_particle {
+    double position[3], velocity[3];
+    char where[SPH_WHERE_SIZE];
+} sph_scene_particle;
+
+typedef struct sph_scene {
+    /* [simulation] */
+    int32_t dimension;
+    double spacing;      /* h [m] */
+    double time_step;    /* fixed dt, or the largest dt when adaptive [s] */
+    double end_time;     /* [s] */
+    double gravity[3];   /* [m/s^2] */
+    int32_t adaptive;    /* 0/1 */
+    double cfl;          /* lambda, (0, 1] */
+    int32_t threads;     /* 0: default */
+    /* [fluid] */
+    double density;      /* rho0 [kg/m^3] */
+    double stiffness;    /* k [Pa] */
+    double viscosity;    /* nu [m^2/s] */
+    double boundary_viscosity; /* nu at walls [m^2/s] */
+    double exponent;     /* Tait gamma, 1 = report (2.10) */
+    int32_t clamp_negative_pressure;
+    /* [container] */
+    double container_min[3], container_max[3];
+    int32_t layers;
+    int32_t periodic[3];
+    /* [output] */
+    double frame_interval;   /* [s]; 0 = no frames */
+    int32_t stats_interval;  /* steps */
+    int32_t write_boundary;  /* 0/1 */
+    /* repeatable sections */
+    sph_scene_box *blocks;
+    int32_t block_count;
+    sph_scene_particle *particles;
+    int32_t particle_count;
+    sph_scene_box *obstacles;
+    int32_t obstacle_count;
+    /* where simulation.spacing was set, for size errors */
+    char spacing_where[SPH_WHERE_SIZE];
+    /* numeric values of single-section keys by key index, for
+       sph_world_get_number; NaN where the key is not a number */
+    double numbers[64];
+} sph_scene;
+
+/* Reads text (named file in messages), applies overrides, validates. */
+SPH_INTERNAL int32_t sph__scene_read(sph_scene *scene, sph_allocator *alloc,
+                                     const char *file, const char *text,
+                                     const char *const *overrides,
+                                     int32_t override_count, sph_error *err);
+SPH_INTERNAL void sph__scene_free(sph_scene *scene, sph_allocator *alloc);
+/* Numeric value of "section.key" (single sections only). */
+SPH_INTERNAL int32_t sph__scene_number(const sph_scene *scene,
+                                       const char *key, double *out);
+
+#endif /* SPH_SCENE_H */

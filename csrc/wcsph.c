@@ -1,0 +1,52 @@
+/*
+** wcsph.c - the WCSPH passes, instantiated once per dimension from
+** wcsph_dim.h so that the pair loops see a fixed dimension.
+*/
+#include "wcsph.h"
+#include "kernel.h"
+
+#include <math.h>
+
+#ifdef SPH_REAL_FLOAT
+#define RSQRT sqrtf
+#else
+#define RSQRT sqrt
+#endif
+
+double sph__pressure(const sph_params *p, double rho)
+{
+    double r = rho / p->rho0;
+    double pr = p->k * ((p->gamma == 1.0 ? r : pow(r, p->gamma)) - 1.0);
+    return (p->clamp && pr < 0.0) ? 0.0 : pr;
+}
+
+#define DIM 2
+#include "wcsph_dim.h"
+#undef DIM
+#define DIM 3
+#include "wcsph_dim.h"
+#undef DIM
+
+void sph__boundary_volumes(sph_world *w)
+{
+    if (w->p.dim == 2)
+        boundary_volumes_2d(w);
+    else
+        boundary_volumes_3d(w);
+}
+
+void sph__density(sph_world *w)
+{
+    if (w->p.dim == 2)
+        density_2d(w);
+    else
+        density_3d(w);
+}
+
+void sph__forces(sph_world *w)
+{
+    if (w->p.dim == 2)
+        forces_2d(w);
+    else
+        forces_3d(w);
+}

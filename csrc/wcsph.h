@@ -1,0 +1,26 @@
+/*
+** wcsph.h - the weakly compressible SPH passes of the report (algorithm 2):
+** boundary volumes, density and pressure, accelerations. Each pass is a
+** gather loop over fluid particles (no pair scatter), chosen once per call
+** for the dimension.
+*/
+#ifndef SPH_WCSPH_H
+#define SPH_WCSPH_H
+
+#include "world.h"
+
+/* p(rho) of the state equation (report 2.10; Tait's form for gamma != 1),
+** negative values set to 0 when clamping is on (free surfaces). */
+SPH_INTERNAL double sph__pressure(const sph_params *p, double rho);
+/* V_b = 1 / sum_k W_bk over boundary neighbours (Akinci et al. 2012,
+** eq. 4), into w->bvol; needs the boundary binned. */
+SPH_INTERNAL void sph__boundary_volumes(sph_world *w);
+/* Density by summation (report 2.9 with boundaries, 3.3), pressure by the
+** state equation (2.10), and the per-particle factors p/rho^2 and m/rho.
+** Writes the density partials of each block. Needs the fluid binned. */
+SPH_INTERNAL void sph__density(sph_world *w);
+/* Pressure (2.7, 3.3), viscosity (2.8) and gravity accelerations into w->a;
+** writes the wall-force and |a|^2 partials of each block. */
+SPH_INTERNAL void sph__forces(sph_world *w);
+
+#endif /* SPH_WCSPH_H */

@@ -1,0 +1,302 @@
+/*
+** wcsph_dim.h - the pair loops of wcsph.c for one dimension. Included with
+** DIM defined as 2 or 3; every function gets the suffix _2d or _3d. One
+** source, two instantiations (ARCHITECTURE.md), so the compiler sees the
+** dimension as a constant and vectorises the inner loops.
+**
+** Notation: x_ij = x_i - x_j, q = |x_ij| / h, t1 = max(2 - q, 0),
+** t2 = max(1 - q, 0); W = alpha (t1^3 - 4 t2^3) and
+** grad_i W_ij = (alpha / h^2) ((-3 t1^2 + 12 t2^2) / q) x_ij (kernel.h).
+** The loops accumulate the bracketed shapes and apply alpha once.
+*/
+#define NAME__(name, n) name##_##n##d
+#define NAME_(name, n) NAME__(name, n)
+#define NAME(name) NAME_(name, DIM)
+
+#if DIM == 3
+#define DIST2(dx, dy, dz) ((dx) * (dx) + (dy) * (dy) + (dz) * (dz))
+#else
+#define DIST2(dx, dy, dz) ((dx) * (dx) + (dy) * (dy))
+#endif
+
+/* sum_j (t1^3 - 4 t2^3) over x[b, e) seen from point (px, py, pz). */
+static inline sph_real NAME(shape_sum)(const sph_real *restrict x0,
+                                       const sph_real *restrict x1,
+                                       const sph_real *restrict x2, int32_t b,
+                                       int32_t e, sph_real px, sph_real py,
+                                       sph_real pz, sph_real inv_h)
+{
+    sph_real sum = 0;
+    int32_t j;
+    (void)x2;
+    (void)pz;
+    SPH_SIMD(reduction(+ : sum))
+    for (j = b; j < e; j++) {
+        sph_real dx = px - x0[j], dy = py - x1[j];
+#if DIM == 3
+        sph_real dz = pz - x2[j];
+#endif
+        sph_real q = RSQRT(DIST2(dx, dy, dz)) * inv_h;
+        sph_real t1 = 2 - q, t2 = 1 - q;
+        t1 = t1 > 0 ? t1 : 0;
+        t2 = t2 > 0 ? t2 : 0;
+        sum += t1 * t1 * t1 - 4 * t2 * t2 * t2;
+    }
+    return sum;
+}
+
+/* sum_j wt_j (t1^3 - 4 t2^3): the same with a weight per neighbour. */
+static inline sph_real NAME(weighted_shape_sum)(
+    const sph_real *restrict x0, const sph_real *restrict x1,
+    const sph_real *restrict x2, const sph_real *restrict wt, int32_t b,
+    int32_t e, sph_real px, sph_real py, sph_real pz, sph_real inv_h)
+{
+    sph_real sum = 0;
+    int32_t j;
+    (void)x2;
+    (void)pz;
+    SPH_SIMD(reduction(+ : sum))
+    for (j = b; j < e; j++) {
+        sph_real dx = px - x0[j], dy = py - x1[j];
+#if DIM == 3
+        sph_real dz = pz - x2[j];
+#endif
+        sph_real q = RSQRT(DIST2(dx, dy, dz)) * inv_h;
+        sph_real t1 = 2 - q, t2 = 1 - q;
+        t1 = t1 > 0 ? t1 : 0;
+        t2 = t2 > 0 ? t2 : 0;
+        sum += wt[j] * (t1 * t1 * t1 - 4 * t2 * t2 * t2);
+    }
+    return sum;
+}
+
+static void NAME(boundary_volumes)(sph_world *w)
+{
+    const sph_grid *g = &w->grid;
+    const sph_real *const *bx = (const sph_real *const *)w->bx;
+    const sph_real inv_h = (sph_real)(1.0 / w->p.h);
+    const double alpha = w->p.alpha;
+    int32_t i, nb = w->nb;
+
+    SPH_OMP(parallel for num_threads(w->threads) schedule(static))
+    for (i = 0; i < nb; i++) {
+        sph_segment seg[SPH_MAX_SEGMENTS];
+        int32_t s, ns = sph__grid_segments(g, w->bcell_start,
+                                           sph__grid_cell(g, bx, i), seg);
+        sph_real sum = 0;
+        for (s = 0; s < ns; s++)
+            sum += NAME(shape_sum)(bx[0], bx[1], bx[2], seg[s].begin,
+                                   seg[s].end, bx[0][i] - seg[s].shift[0],
+                                   bx[1][i] - seg[s].shift[1],
+                                   DIM == 3 ? bx[2][i] - seg[s].shift[2] : 0,
+                                   inv_h);
+        /* the sum includes the particle itself, so it is > 0 */
+        w->bvol[i] = (sph_real)(1.0 / (alpha * (double)sum));
+    }
+}
+
+static void NAME(density)(sph_world *w)
+{
+    const sph_params *p = &w->p;
+    const sph_grid *g = &w->grid;
+    const sph_real *const *x = (const sph_real *const *)w->x;
+    const sph_real *const *bx = (const sph_real *const *)w->bx;
+    const sph_real inv_h = (sph_real)(1.0 / p->h);
+    const double cf = p->mass * p->alpha, cb = p->rho0 * p->alpha;
+    const int32_t n = w->n, nblocks = w->nblocks;
+    int32_t blk;
+
+    SPH_OMP(parallel for num_threads(w->threads) schedule(static))
+    for (blk = 0; blk < nblocks; blk++) {
+        sph_segment fs[SPH_MAX_SEGMENTS], bs[SPH_MAX_SEGMENTS];
+        int32_t nfs = 0, nbs = 0, cell = -1, i;
+        int32_t end = (blk + 1) * SPH_BLOCK < n ? (blk + 1) * SPH_BLOCK : n;
+        double rsum = 0, rmax = -HUGE_VAL, rmin = HUGE_VAL;
+        double *part = w->partial + (size_t)blk * RED_COUNT;
+
+        for (i = blk * SPH_BLOCK; i < end; i++) {
+            int32_t c = sph__grid_cell(g, x, i), s;
+            sph_real sf = 0, sb = 0;
+            double rho, pr;
+            if (c != cell) {
+                cell = c;
+                nfs = sph__grid_segments(g, w->cell_start, c, fs);
+                nbs = sph__grid_segments(g, w->bcell_start, c, bs);
+            }
+            for (s = 0; s < nfs; s++)
+                sf += NAME(shape_sum)(
+                    x[0], x[1], x[2], fs[s].begin, fs[s].end,
+                    x[0][i] - fs[s].shift[0], x[1][i] - fs[s].shift[1],
+                    DIM == 3 ? x[2][i] - fs[s].shift[2] : 0, inv_h);
+            for (s = 0; s < nbs; s++)
+                sb += NAME(weighted_shape_sum)(
+                    bx[0], bx[1], bx[2], w->bvol, bs[s].begin, bs[s].end,
+                    x[0][i] - bs[s].shift[0], x[1][i] - bs[s].shift[1],
+                    DIM == 3 ? x[2][i] - bs[s].shift[2] : 0, inv_h);
+            /* (2.9) over fluid neighbours; boundary neighbours count as
+               mass rho0 V_b (Akinci et al. 2012, eq. 6; report 3.3) */
+            rho = cf * (double)sf + cb * (double)sb;
+            pr = sph__pressure(p, rho);
+            w->rho[i] = (sph_real)rho;
+            w->pterm[i] = (sph_real)(pr / (rho * rho));
+            w->vol[i] = (sph_real)(p->mass / rho);
+            rsum += rho;
+            rmax = rho > rmax ? rho : rmax;
+            rmin = rho < rmin ? rho : rmin;
+        }
+        part[RED_RHO_SUM] = rsum;
+        part[RED_RHO_MAX] = rmax;
+        part[RED_RHO_MIN] = rmin;
+    }
+}
+
+static void NAME(forces)(sph_world *w)
+{
+    const sph_params *p = &w->p;
+    const sph_grid *g = &w->grid;
+    const sph_real *const *x = (const sph_real *const *)w->x;
+    const sph_real *const *v = (const sph_real *const *)w->v;
+    const sph_real *const *bx = (const sph_real *const *)w->bx;
+    const sph_real *restrict pterm = w->pterm;
+    const sph_real *restrict vol = w->vol;
+    const sph_real *restrict bvol = w->bvol;
+    const sph_real inv_h = (sph_real)(1.0 / p->h);
+    const sph_real mass = (sph_real)p->mass;
+    const sph_real two_rho0 = (sph_real)(2.0 * p->rho0);
+    /* (2.8): a_visc = 2(d+2) nu sum_j (m_j/rho_j) (v_ij.x_ij) /
+       (|x_ij|^2 + 0.01 h^2) grad W_ij */
+    const sph_real visc = (sph_real)(2.0 * (DIM + 2) * p->nu);
+    const sph_real visc_b = (sph_real)(2.0 * (DIM + 2) * p->nu_b);
+    const sph_real eps = (sph_real)(0.01 * p->h * p->h);
+    const double grad = p->alpha / (p->h * p->h);
+    const int32_t n = w->n, nblocks = w->nblocks;
+    int32_t blk;
+
+    SPH_OMP(parallel for num_threads(w->threads) schedule(static))
+    for (blk = 0; blk < nblocks; blk++) {
+        sph_segment fs[SPH_MAX_SEGMENTS], bs[SPH_MAX_SEGMENTS];
+        int32_t nfs = 0, nbs = 0, cell = -1, i;
+        int32_t end = (blk + 1) * SPH_BLOCK < n ? (blk + 1) * SPH_BLOCK : n;
+        double wall[3] = {0, 0, 0}, a2max = 0;
+        double *part = w->partial + (size_t)blk * RED_COUNT;
+
+        for (i = blk * SPH_BLOCK; i < end; i++) {
+            const sph_real pti = pterm[i];
+            const sph_real vx = v[0][i], vy = v[1][i];
+            const sph_real vz = DIM == 3 ? v[2][i] : 0;
+            sph_real fx = 0, fy = 0, fz = 0; /* fluid neighbours */
+            sph_real gx = 0, gy = 0, gz = 0; /* boundary neighbours */
+            double acc[3], a2;
+            int32_t c = sph__grid_cell(g, x, i), s, j;
+            if (c != cell) {
+                cell = c;
+                nfs = sph__grid_segments(g, w->cell_start, c, fs);
+                nbs = sph__grid_segments(g, w->bcell_start, c, bs);
+            }
+            for (s = 0; s < nfs; s++) {
+                const sph_real px = x[0][i] - fs[s].shift[0];
+                const sph_real py = x[1][i] - fs[s].shift[1];
+                const sph_real pz = DIM == 3 ? x[2][i] - fs[s].shift[2] : 0;
+                const sph_real *restrict x0 = x[0], *restrict x1 = x[1];
+                const sph_real *restrict v0 = v[0], *restrict v1 = v[1];
+#if DIM == 3
+                const sph_real *restrict x2 = x[2], *restrict v2 = v[2];
+#endif
+                const int32_t e = fs[s].end;
+                (void)pz;
+                (void)vz;
+                SPH_SIMD(reduction(+ : fx, fy, fz))
+                for (j = fs[s].begin; j < e; j++) {
+                    sph_real dx = px - x0[j], dy = py - x1[j];
+#if DIM == 3
+                    sph_real dz = pz - x2[j];
+#endif
+                    sph_real r2 = DIST2(dx, dy, dz);
+                    sph_real q = RSQRT(r2) * inv_h;
+                    sph_real t1 = 2 - q, t2 = 1 - q, f, dv;
+                    t1 = t1 > 0 ? t1 : 0;
+                    t2 = t2 > 0 ? t2 : 0;
+                    /* (dW/dq)/q; 0 at q = 0, where dW/dq = 0 too */
+                    f = (-3 * t1 * t1 + 12 * t2 * t2) / (q > 0 ? q : 1);
+#if DIM == 3
+                    dv = (vx - v0[j]) * dx + (vy - v1[j]) * dy +
+                         (vz - v2[j]) * dz;
+#else
+                    dv = (vx - v0[j]) * dx + (vy - v1[j]) * dy;
+#endif
+                    /* pressure (2.7): -m (p_i/rho_i^2 + p_j/rho_j^2);
+                       viscosity (2.8) */
+                    f *= -mass * (pti + pterm[j]) +
+                         visc * vol[j] * dv / (r2 + eps);
+                    fx += f * dx;
+                    fy += f * dy;
+#if DIM == 3
+                    fz += f * dz;
+#endif
+                }
+            }
+            for (s = 0; s < nbs; s++) {
+                const sph_real px = x[0][i] - bs[s].shift[0];
+                const sph_real py = x[1][i] - bs[s].shift[1];
+                const sph_real pz = DIM == 3 ? x[2][i] - bs[s].shift[2] : 0;
+                const sph_real *restrict x0 = bx[0], *restrict x1 = bx[1];
+#if DIM == 3
+                const sph_real *restrict x2 = bx[2];
+#endif
+                const int32_t e = bs[s].end;
+                /* mirrored pressure p_b = p_i (report 3.3) with boundary
+                   mass rho0 V_b: -rho0 V_b 2 p_i/rho_i^2 grad W; wall
+                   viscosity with v_b = 0 and m_b/rho_b = V_b */
+                const sph_real pb = -two_rho0 * pti;
+                (void)pz;
+                SPH_SIMD(reduction(+ : gx, gy, gz))
+                for (j = bs[s].begin; j < e; j++) {
+                    sph_real dx = px - x0[j], dy = py - x1[j];
+#if DIM == 3
+                    sph_real dz = pz - x2[j];
+#endif
+                    sph_real r2 = DIST2(dx, dy, dz);
+                    sph_real q = RSQRT(r2) * inv_h;
+                    sph_real t1 = 2 - q, t2 = 1 - q, f, dv;
+                    t1 = t1 > 0 ? t1 : 0;
+                    t2 = t2 > 0 ? t2 : 0;
+                    f = (-3 * t1 * t1 + 12 * t2 * t2) / (q > 0 ? q : 1);
+#if DIM == 3
+                    dv = vx * dx + vy * dy + vz * dz;
+#else
+                    dv = vx * dx + vy * dy;
+#endif
+                    f *= bvol[j] * (pb + visc_b * dv / (r2 + eps));
+                    gx += f * dx;
+                    gy += f * dy;
+#if DIM == 3
+                    gz += f * dz;
+#endif
+                }
+            }
+            acc[0] = grad * ((double)fx + (double)gx) + p->gravity[0];
+            acc[1] = grad * ((double)fy + (double)gy) + p->gravity[1];
+            acc[2] = grad * ((double)fz + (double)gz) + p->gravity[2];
+            w->a[0][i] = (sph_real)acc[0];
+            w->a[1][i] = (sph_real)acc[1];
+            a2 = acc[0] * acc[0] + acc[1] * acc[1];
+#if DIM == 3
+            w->a[2][i] = (sph_real)acc[2];
+            a2 += acc[2] * acc[2];
+#endif
+            a2max = a2 > a2max ? a2 : a2max;
+            wall[0] += grad * (double)gx;
+            wall[1] += grad * (double)gy;
+            wall[2] += grad * (double)gz;
+        }
+        part[RED_A2_MAX] = a2max;
+        part[RED_WALL_X] = p->mass * wall[0];
+        part[RED_WALL_Y] = p->mass * wall[1];
+        part[RED_WALL_Z] = p->mass * wall[2];
+    }
+}
+
+#undef DIST2
+#undef NAME
+#undef NAME_
+#undef NAME__

@@ -1,0 +1,620 @@
+/*
+** world.c - the world's life: creation from a scene, the step pipeline,
+** and the accessors of sph.h.
+**
+** One step (report algorithm 2, with the density pass moved to the end so
+** that after a step positions, velocities and densities all belong to the
+** same time):
+**     1. accelerations from the current densities    (wcsph.c)
+**     2. time step, fixed or CFL                       (integrate.c)
+**     3. symplectic Euler, stray particle check        (integrate.c)
+**     4. bin and reorder the fluid by cell             (neighbor_grid.c)
+**     5. density and pressure                          (wcsph.c)
+**     6. statistics, fixed-order reductions            (stats.c)
+*/
+#define _POSIX_C_SOURCE 200809L
+
+#include "world.h"
+#include "geometry.h"
+#include "integrate.h"
+#include "stats.h"
+#include "wcsph.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+sph_world_def sph_default_world_def(void)
+{
+    sph_world_def def;
+    memset(&def, 0, sizeof def);
+    return def;
+}
+
+int32_t sph__world_fail(sph_world *w, int32_t status, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(w->errmsg, sizeof w->errmsg, fmt, ap);
+    va_end(ap);
+    return status;
+}
+
+static double now_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static int32_t resolve_threads(int32_t asked)
+{
+#ifdef _OPENMP
+    return asked > 0 ? asked : omp_get_max_threads();
+#else
+    (void)asked;
+    return 1;
+#endif
+}
+
+/* ---- creation ---------------------------------------------------------- */
+
+/* Reads a whole file into a NUL-terminated block of the world's
+** allocator. */
+static int32_t read_file(sph_world *w, const char *path, char **text)
+{
+    FILE *f = fopen(path, "rb");
+    size_t cap = 4096, len = 0, got;
+    char *buf;
+    *text = NULL;
+    if (!f)
+        return sph__world_fail(w, SPH_ERROR_IO, "%s: cannot open: %s", path,
+                               strerror(errno));
+    buf = (char *)sph__alloc(&w->alloc, cap);
+    while (buf && (got = fread(buf + len, 1, cap - len - 1, f)) > 0) {
+        len += got;
+        if (len + 1 == cap) {
+            char *bigger = (char *)sph__alloc(&w->alloc, cap * 2);
+            if (bigger)
+                memcpy(bigger, buf, len);
+            sph__free(&w->alloc, buf);
+            buf = bigger;
+            cap *= 2;
+        }
+    }
+    if (!buf) {
+        fclose(f);
+        return sph__world_fail(w, SPH_ERROR_NOMEM, "%s: out of memory",
+                               path);
+    }
+    if (ferror(f)) {
+        fclose(f);
+        sph__free(&w->alloc, buf);
+        return sph__world_fail(w, SPH_ERROR_IO, "%s: read error", path);
+    }
+    fclose(f);
+    buf[len] = '\0';
+    if (strlen(buf) != len) {
+        sph__free(&w->alloc, buf);
+        return sph__world_fail(w, SPH_ERROR_SYNTAX,
+                               "%s: contains a NUL byte; not a text file",
+                               path);
+    }
+    *text = buf;
+    return SPH_OK;
+}
+
+static void derive_params(sph_world *w)
+{
+    const sph_scene *s = &w->scene;
+    sph_params *p = &w->p;
+    int32_t a;
+    p->dim = s->dimension;
+    p->h = s->spacing;
+    p->support = 2.0 * s->spacing;
+    p->alpha = s->dimension == 2 ? 5.0 / (14.0 * SPH_PI * p->h * p->h)
+                                 : 1.0 / (4.0 * SPH_PI * p->h * p->h * p->h);
+    p->mass = s->density * pow(s->spacing, s->dimension);
+    p->rho0 = s->density;
+    p->k = s->stiffness;
+    p->gamma = s->exponent;
+    p->clamp = s->clamp_negative_pressure;
+    p->nu = s->viscosity;
+    p->nu_b = s->boundary_viscosity;
+    p->dt = s->time_step;
+    p->adaptive = s->adaptive;
+    p->cfl = s->cfl;
+    /* c^2 = dp/drho at rho0 for p = k((rho/rho0)^gamma - 1) */
+    p->sound = sqrt(s->exponent * s->stiffness / s->density);
+    for (a = 0; a < 3; a++) {
+        p->gravity[a] = a < s->dimension ? s->gravity[a] : 0.0;
+        p->periodic[a] = s->periodic[a];
+    }
+    sph__geometry_outer_box(s, p->lo, p->hi);
+}
+
+/* Bytes a world needs per fluid and per boundary particle. */
+static double fluid_bytes(int32_t dim)
+{
+    return (5.0 * dim + 3.0) * sizeof(sph_real) + 4.0 * sizeof(int32_t) +
+           (double)RED_COUNT * sizeof(double) / SPH_BLOCK;
+}
+
+static double boundary_bytes(int32_t dim)
+{
+    /* positions, volume and id, plus key, order and a gather buffer while
+       binning */
+    return (dim + 1.0) * sizeof(sph_real) + 3.0 * sizeof(int32_t) +
+           sizeof(sph_real);
+}
+
+static int64_t memory_limit(const sph_world_def *def)
+{
+    long pages, page;
+    if (def->memory_limit > 0)
+        return def->memory_limit;
+#ifdef _SC_PHYS_PAGES
+    pages = sysconf(_SC_PHYS_PAGES);
+    page = sysconf(_SC_PAGESIZE);
+    if (pages > 0 && page > 0)
+        return (int64_t)pages * page;
+#else
+    (void)pages;
+    (void)page;
+#endif
+    return INT64_MAX;
+}
+
+static int32_t check_size(sph_world *w, const sph_world_def *def)
+{
+    const sph_scene *s = &w->scene;
+    double nf, nb, cells = 1, bytes, limit = (double)memory_limit(def);
+    int32_t a;
+    sph__geometry_bound(s, &nf, &nb);
+    for (a = 0; a < s->dimension; a++)
+        cells *= floor((w->p.hi[a] - w->p.lo[a]) / w->p.support) + 1.0;
+    bytes = nf * fluid_bytes(s->dimension) + nb * boundary_bytes(s->dimension) +
+            2.0 * 4.0 * cells;
+    if (nf + nb > (double)SPH_MAX_PARTICLES || cells > (double)SPH_MAX_PARTICLES)
+        return sph__world_fail(
+            w, SPH_ERROR_TOO_LARGE,
+            "%s: simulation.spacing = %g gives %.3g fluid and %.3g boundary "
+            "particles in %.3g grid cells; at most %d fit this library's "
+            "indices", s->spacing_where, s->spacing, nf, nb, cells,
+            SPH_MAX_PARTICLES);
+    if (bytes > limit)
+        return sph__world_fail(
+            w, SPH_ERROR_TOO_LARGE,
+            "%s: simulation.spacing = %g gives %.3g fluid and %.3g boundary "
+            "particles needing %.3g GiB, more than the %.3g GiB of memory",
+            s->spacing_where, s->spacing, nf, nb, bytes / 1073741824.0,
+            limit / 1073741824.0);
+    return SPH_OK;
+}
+
+static int alloc_reals(sph_world *w, sph_real **arrays, int32_t count,
+                       int64_t n)
+{
+    int32_t a;
+    for (a = 0; a < count; a++) {
+        arrays[a] = (sph_real *)sph__calloc(&w->alloc, (size_t)n,
+                                            sizeof(sph_real));
+        if (!arrays[a])
+            return 0;
+    }
+    return 1;
+}
+
+static int32_t *alloc_ints(sph_world *w, int64_t n)
+{
+    return (int32_t *)sph__calloc(&w->alloc, (size_t)n, sizeof(int32_t));
+}
+
+static int allocate(sph_world *w, int64_t nf, int64_t nb)
+{
+    int32_t dim = w->p.dim, ok;
+    int64_t cells = w->grid.ncells + 1;
+    w->n = (int32_t)nf;
+    w->nb = (int32_t)nb;
+    w->nblocks = (int32_t)((nf + SPH_BLOCK - 1) / SPH_BLOCK);
+    ok = alloc_reals(w, w->x, dim, nf) && alloc_reals(w, w->v, dim, nf) &&
+         alloc_reals(w, w->a, dim, nf) && alloc_reals(w, w->x_next, dim, nf) &&
+         alloc_reals(w, w->v_next, dim, nf) && alloc_reals(w, &w->rho, 1, nf) &&
+         alloc_reals(w, &w->pterm, 1, nf) && alloc_reals(w, &w->vol, 1, nf) &&
+         alloc_reals(w, w->bx, dim, nb) && alloc_reals(w, &w->bvol, 1, nb);
+    if (!ok)
+        return 0;
+    w->id = alloc_ints(w, nf);
+    w->id_next = alloc_ints(w, nf);
+    w->key = alloc_ints(w, nf > nb ? nf : nb);
+    w->order = alloc_ints(w, nf > nb ? nf : nb);
+    w->cell_start = alloc_ints(w, cells);
+    w->bcell_start = alloc_ints(w, cells);
+    w->bid = alloc_ints(w, nb);
+    w->partial = (double *)sph__calloc(
+        &w->alloc, (size_t)(w->nblocks > 0 ? w->nblocks : 1) * RED_COUNT,
+        sizeof(double));
+    return w->id && w->id_next && w->key && w->order && w->cell_start &&
+           w->bcell_start && w->bid && w->partial;
+}
+
+/* Bins the fluid by cell and reorders its state to match (step 4). */
+static void bin_fluid(sph_world *w)
+{
+    const int32_t n = w->n, dim = w->p.dim;
+    const int32_t *order = w->order;
+    int32_t i, a;
+    sph__grid_keys(&w->grid, n, (const sph_real *const *)w->x, w->key,
+                   w->threads);
+    sph__grid_sort(&w->grid, n, w->key, w->cell_start, w->order);
+    SPH_OMP(parallel for num_threads(w->threads) schedule(static)
+            private(a))
+    for (i = 0; i < n; i++) {
+        int32_t from = order[i];
+        for (a = 0; a < dim; a++) {
+            w->x_next[a][i] = w->x[a][from];
+            w->v_next[a][i] = w->v[a][from];
+        }
+        w->id_next[i] = w->id[from];
+    }
+    for (a = 0; a < dim; a++) {
+        sph_real *t = w->x[a];
+        w->x[a] = w->x_next[a];
+        w->x_next[a] = t;
+        t = w->v[a];
+        w->v[a] = w->v_next[a];
+        w->v_next[a] = t;
+    }
+    {
+        int32_t *t = w->id;
+        w->id = w->id_next;
+        w->id_next = t;
+    }
+}
+
+/* Bins the boundary once and computes its volumes. */
+static int bin_boundary(sph_world *w)
+{
+    const int32_t nb = w->nb, dim = w->p.dim;
+    sph_real *tmp;
+    int32_t i, a;
+    sph__grid_keys(&w->grid, nb, (const sph_real *const *)w->bx, w->key,
+                   w->threads);
+    sph__grid_sort(&w->grid, nb, w->key, w->bcell_start, w->order);
+    tmp = (sph_real *)sph__calloc(&w->alloc, (size_t)(nb > 0 ? nb : 1),
+                                  sizeof(sph_real));
+    if (!tmp)
+        return 0;
+    for (a = 0; a < dim; a++) {
+        for (i = 0; i < nb; i++)
+            tmp[i] = w->bx[a][w->order[i]];
+        memcpy(w->bx[a], tmp, (size_t)nb * sizeof(sph_real));
+    }
+    for (i = 0; i < nb; i++)
+        w->bid[i] = w->order[i];
+    sph__free(&w->alloc, tmp);
+    sph__boundary_volumes(w);
+    return 1;
+}
+
+static int32_t build(sph_world *w, const sph_world_def *def)
+{
+    int64_t nf, nb, i;
+    int32_t rc;
+    derive_params(w);
+    rc = check_size(w, def);
+    if (rc != SPH_OK)
+        return rc;
+    rc = sph__grid_init(&w->grid, w->p.dim, w->p.lo, w->p.hi, w->p.support,
+                        w->p.periodic);
+    if (rc != SPH_OK)
+        return sph__world_fail(w, rc,
+                               "%s: the container is too large for a grid "
+                               "of cells of %g m", w->scene.spacing_where,
+                               w->p.support);
+    sph__geometry_count(&w->scene, &nf, &nb);
+    if (!allocate(w, nf, nb))
+        return sph__world_fail(w, SPH_ERROR_NOMEM,
+                               "%s: out of memory for %lld fluid and %lld "
+                               "boundary particles", w->scene.spacing_where,
+                               (long long)nf, (long long)nb);
+    sph__geometry_fill(&w->scene, w->x, w->v, w->bx);
+    for (i = 0; i < nf; i++)
+        w->id[i] = (int32_t)i;
+    if (!bin_boundary(w))
+        return sph__world_fail(w, SPH_ERROR_NOMEM, "out of memory");
+    bin_fluid(w);
+    sph__density(w);
+    /* dt = 0: a measuring pass (a is all zero here), for the initial
+       energies, momentum and largest speed */
+    sph__integrate(w, 0.0);
+    sph__stats_reduce(w);
+    return SPH_OK;
+}
+
+int32_t sph_world_create(const sph_world_def *def, sph_world **out)
+{
+    sph_world_def d = def ? *def : sph_default_world_def();
+    sph_allocator alloc;
+    sph_world *w;
+    sph_error err;
+    char *text = NULL;
+    const char *name;
+    int32_t rc;
+
+    if (!out)
+        return SPH_ERROR_ARGUMENT;
+    *out = NULL;
+    sph__allocator_init(&alloc, d.alloc, d.alloc_ud);
+    w = (sph_world *)sph__calloc(&alloc, 1, sizeof *w);
+    if (!w)
+        return SPH_ERROR_NOMEM;
+    w->alloc = alloc;
+    *out = w;
+    w->status = SPH_ERROR_STATE;
+    name = d.scene_path ? d.scene_path : "<string>";
+    if (d.override_count < 0 || (d.override_count > 0 && !d.overrides) ||
+        d.threads < 0) {
+        w->status = sph__world_fail(w, SPH_ERROR_ARGUMENT,
+                                    "sph_world_create: bad overrides or "
+                                    "threads in the definition");
+        return w->status;
+    }
+    if (!d.scene_text && !d.scene_path) {
+        w->status = sph__world_fail(w, SPH_ERROR_ARGUMENT,
+                                    "sph_world_create: neither scene_text "
+                                    "nor scene_path given");
+        return w->status;
+    }
+    if (!d.scene_text) {
+        rc = read_file(w, d.scene_path, &text);
+        if (rc != SPH_OK)
+            return w->status = rc;
+    }
+    rc = sph__scene_read(&w->scene, &w->alloc, name,
+                         d.scene_text ? d.scene_text : text, d.overrides,
+                         d.override_count, &err);
+    sph__free(&w->alloc, text);
+    if (rc != SPH_OK) {
+        snprintf(w->errmsg, sizeof w->errmsg, "%s", err.msg);
+        return w->status = rc;
+    }
+    w->threads_asked = d.threads > 0 ? d.threads : w->scene.threads;
+    w->threads = resolve_threads(w->threads_asked);
+    rc = build(w, &d);
+    if (rc != SPH_OK)
+        return w->status = rc;
+    w->status = SPH_OK;
+    w->errmsg[0] = '\0';
+    return SPH_OK;
+}
+
+void sph_world_destroy(sph_world *w)
+{
+    sph_allocator alloc;
+    int32_t a;
+    if (!w)
+        return;
+    alloc = w->alloc;
+    for (a = 0; a < 3; a++) {
+        sph__free(&alloc, w->x[a]);
+        sph__free(&alloc, w->v[a]);
+        sph__free(&alloc, w->a[a]);
+        sph__free(&alloc, w->x_next[a]);
+        sph__free(&alloc, w->v_next[a]);
+        sph__free(&alloc, w->bx[a]);
+    }
+    sph__free(&alloc, w->rho);
+    sph__free(&alloc, w->pterm);
+    sph__free(&alloc, w->vol);
+    sph__free(&alloc, w->id);
+    sph__free(&alloc, w->id_next);
+    sph__free(&alloc, w->key);
+    sph__free(&alloc, w->order);
+    sph__free(&alloc, w->cell_start);
+    sph__free(&alloc, w->bcell_start);
+    sph__free(&alloc, w->bvol);
+    sph__free(&alloc, w->bid);
+    sph__free(&alloc, w->partial);
+    sph__scene_free(&w->scene, &alloc);
+    sph__free(&alloc, w);
+}
+
+/* ---- stepping ---------------------------------------------------------- */
+
+static int32_t report_stray(sph_world *w, int32_t bad)
+{
+    /* the stray particle's slot: ids are a permutation */
+    int32_t i, a, slot = 0;
+    char pos[128];
+    size_t used = 0;
+    for (i = 0; i < w->n; i++)
+        if (w->id[i] == bad) {
+            slot = i;
+            break;
+        }
+    for (a = 0; a < w->p.dim; a++)
+        used += (size_t)snprintf(pos + used, sizeof pos - used, "%s%g",
+                                 a ? ", " : "", (double)w->x[a][slot]);
+    w->status = SPH_ERROR_UNSTABLE;
+    return sph__world_fail(
+        w, SPH_ERROR_UNSTABLE,
+        "unstable at step %lld, t = %.9g s: fluid particle %d %s (position "
+        "(%s), speed %.4g m/s); try a smaller simulation.time_step or "
+        "simulation.adaptive = true",
+        (long long)w->step, w->time, bad,
+        isfinite((double)w->x[0][slot]) ? "left the container"
+                                         : "became NaN or infinite",
+        pos, w->stats.max_speed);
+}
+
+int32_t sph_world_step(sph_world *w)
+{
+    double t0, t1, t2, t3, t4, dt;
+    int32_t bad;
+    if (!w)
+        return SPH_ERROR_ARGUMENT;
+    if (w->status != SPH_OK)
+        return SPH_ERROR_STATE;
+    t0 = now_s();
+    sph__forces(w);
+    t1 = now_s();
+    dt = sph__time_step(w);
+    sph__integrate(w, dt);
+    w->time += dt;
+    w->step++;
+    w->dt_last = dt;
+    bad = sph__stats_reduce(w);
+    t2 = now_s();
+    if (bad >= 0)
+        return report_stray(w, bad);
+    bin_fluid(w);
+    t3 = now_s();
+    sph__density(w);
+    sph__stats_reduce(w);
+    t4 = now_s();
+    w->timings.force_s += t1 - t0;
+    w->timings.integrate_s += t2 - t1;
+    w->timings.neighbor_s += t3 - t2;
+    w->timings.density_s += t4 - t3;
+    w->timings.steps++;
+    return SPH_OK;
+}
+
+/* ---- accessors --------------------------------------------------------- */
+
+static int usable(const sph_world *w)
+{
+    return w && (w->status == SPH_OK || w->status == SPH_ERROR_UNSTABLE);
+}
+
+int64_t sph_world_count(const sph_world *w, int32_t kind)
+{
+    if (!usable(w))
+        return 0;
+    return kind == SPH_FLUID ? w->n : kind == SPH_BOUNDARY ? w->nb : 0;
+}
+
+int32_t sph_world_dimension(const sph_world *w)
+{
+    return usable(w) ? w->p.dim : 0;
+}
+
+double sph_world_time(const sph_world *w) { return usable(w) ? w->time : 0; }
+
+int64_t sph_world_step_count(const sph_world *w)
+{
+    return usable(w) ? w->step : 0;
+}
+
+const char *sph_world_errmsg(const sph_world *w)
+{
+    return w ? w->errmsg : "out of memory";
+}
+
+int32_t sph_world_read(sph_world *w, int32_t kind, int32_t field,
+                       double *out, int64_t capacity)
+{
+    int64_t n, width, i;
+    int32_t a, dim;
+    if (!w)
+        return SPH_ERROR_ARGUMENT;
+    if (!usable(w))
+        return SPH_ERROR_STATE;
+    if ((kind != SPH_FLUID && kind != SPH_BOUNDARY) || field < 0 ||
+        field >= SPH_FIELD_COUNT_ || !out)
+        return sph__world_fail(w, SPH_ERROR_ARGUMENT,
+                               "sph_world_read: bad kind %d, field %d or "
+                               "NULL buffer", kind, field);
+    dim = w->p.dim;
+    n = kind == SPH_FLUID ? w->n : w->nb;
+    width = (field == SPH_FIELD_POSITION || field == SPH_FIELD_VELOCITY) ? 3
+                                                                         : 1;
+    if (capacity < n * width)
+        return sph__world_fail(w, SPH_ERROR_ARGUMENT,
+                               "sph_world_read: buffer of %lld doubles, "
+                               "%lld needed", (long long)capacity,
+                               (long long)(n * width));
+    for (i = 0; i < n; i++) {
+        int64_t k = kind == SPH_FLUID ? w->id[i] : w->bid[i];
+        double *o = out + k * width;
+        switch (field) {
+        case SPH_FIELD_POSITION:
+        case SPH_FIELD_VELOCITY:
+            for (a = 0; a < 3; a++) {
+                double val = 0.0;
+                if (a < dim && kind == SPH_FLUID)
+                    val = field == SPH_FIELD_POSITION ? w->x[a][i] : w->v[a][i];
+                else if (a < dim && field == SPH_FIELD_POSITION)
+                    val = w->bx[a][i];
+                o[a] = val;
+            }
+            break;
+        case SPH_FIELD_DENSITY:
+            *o = kind == SPH_FLUID ? (double)w->rho[i] : w->p.rho0;
+            break;
+        case SPH_FIELD_PRESSURE:
+            *o = kind == SPH_FLUID ? sph__pressure(&w->p, w->rho[i]) : 0.0;
+            break;
+        case SPH_FIELD_VOLUME:
+            *o = kind == SPH_FLUID ? (double)w->vol[i] : (double)w->bvol[i];
+            break;
+        }
+    }
+    return SPH_OK;
+}
+
+int32_t sph_world_stats(const sph_world *w, sph_stats *out, size_t size)
+{
+    if (!w || !out)
+        return SPH_ERROR_ARGUMENT;
+    if (!usable(w))
+        return SPH_ERROR_STATE;
+    memcpy(out, &w->stats, size < sizeof w->stats ? size : sizeof w->stats);
+    return SPH_OK;
+}
+
+int32_t sph_world_timings(const sph_world *w, sph_timings *out, size_t size)
+{
+    if (!w || !out)
+        return SPH_ERROR_ARGUMENT;
+    if (!usable(w))
+        return SPH_ERROR_STATE;
+    memcpy(out, &w->timings,
+           size < sizeof w->timings ? size : sizeof w->timings);
+    return SPH_OK;
+}
+
+int32_t sph_world_set_threads(sph_world *w, int32_t threads)
+{
+    if (!w || threads < 0)
+        return w ? sph__world_fail(w, SPH_ERROR_ARGUMENT,
+                                   "sph_world_set_threads: %d < 0", threads)
+                 : SPH_ERROR_ARGUMENT;
+    w->threads_asked = threads;
+    w->threads = resolve_threads(threads);
+    return SPH_OK;
+}
+
+int32_t sph_world_threads(const sph_world *w) { return w ? w->threads : 0; }
+
+int32_t sph_world_get_number(sph_world *w, const char *key, double *out)
+{
+    if (!w || !out)
+        return SPH_ERROR_ARGUMENT;
+    if (!usable(w))
+        return SPH_ERROR_STATE;
+    if (sph__scene_number(&w->scene, key, out) != SPH_OK)
+        return sph__world_fail(w, SPH_ERROR_ARGUMENT,
+                               "sph_world_get_number: '%s' is not a numeric "
+                               "key of a single section", key ? key : "");
+    return SPH_OK;
+}

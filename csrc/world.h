@@ -1,0 +1,102 @@
+/*
+** world.h - the world handle: scene, derived constants, particle arrays
+** (structure of arrays) and per-step figures. Internal; the public face is
+** sph.h.
+*/
+#ifndef SPH_WORLD_H
+#define SPH_WORLD_H
+
+#include "alloc.h"
+#include "error.h"
+#include "neighbor_grid.h"
+#include "scene.h"
+#include "sph.h"
+
+/* Constants of the method, derived once from the scene. */
+typedef struct sph_params {
+    int32_t dim;
+    double h;              /* spacing = smoothing length [m] */
+    double support;        /* 2h: kernel support radius [m] */
+    double alpha;          /* kernel normalisation (report 2.3) */
+    double mass;           /* rho0 h^d [kg] (report 2.1) */
+    double rho0, k, gamma; /* state equation (2.10) */
+    int32_t clamp;         /* negative pressure set to 0 */
+    double nu, nu_b;       /* fluid and wall viscosity [m^2/s] */
+    double gravity[3];
+    double dt;             /* fixed step, or the largest adaptive step */
+    int32_t adaptive;
+    double cfl;            /* lambda */
+    double sound;          /* c = sqrt(gamma k / rho0) [m/s] */
+    double lo[3], hi[3];   /* fluid must stay in here (container + walls) */
+    int32_t periodic[3];
+} sph_params;
+
+/* Quantities reduced per block of SPH_BLOCK particles, then over blocks in
+** order; the indices into a block's row of partials. */
+enum {
+    RED_RHO_SUM,
+    RED_RHO_MAX,
+    RED_RHO_MIN,
+    RED_KE,
+    RED_PE,
+    RED_V2_MAX,
+    RED_A2_MAX,
+    RED_MOM_X,
+    RED_MOM_Y,
+    RED_MOM_Z,
+    RED_WALL_X,
+    RED_WALL_Y,
+    RED_WALL_Z,
+    RED_BAD,        /* lowest id of a particle that went astray, or -1 */
+    RED_COUNT
+};
+
+struct sph_world {
+    sph_allocator alloc;
+    int32_t status;            /* SPH_OK, or why the world is unusable */
+    char errmsg[SPH_ERRMSG_SIZE];
+    int32_t threads;           /* resolved count, >= 1 */
+    int32_t threads_asked;     /* 0 = default */
+    sph_scene scene;
+    sph_params p;
+    sph_grid grid;
+
+    /* fluid, reordered by cell every step */
+    int32_t n;
+    sph_real *x[3], *v[3], *a[3];
+    sph_real *x_next[3], *v_next[3]; /* reorder targets, swapped in */
+    sph_real *rho;    /* density */
+    sph_real *pterm;  /* p / rho^2, the per-particle factor of (2.7) */
+    sph_real *vol;    /* m / rho, the per-particle factor of (2.8) */
+    int32_t *id, *id_next; /* creation index of each slot */
+    int32_t *key, *order;
+    int32_t *cell_start;   /* ncells + 1 */
+
+    /* boundary, binned once */
+    int32_t nb;
+    sph_real *bx[3];
+    sph_real *bvol;        /* V_b = 1 / sum_k W_bk (Akinci et al. 2012) */
+    int32_t *bid;
+    int32_t *bcell_start;
+
+    /* reductions */
+    int32_t nblocks;
+    double *partial;       /* nblocks * RED_COUNT */
+
+    double time;
+    int64_t step;
+    double dt_last;
+    double a2_max;         /* largest |a|^2 of the last force pass */
+    double v2_max;         /* largest |v|^2 after the last step */
+    sph_stats stats;
+    sph_timings timings;
+};
+
+/* Records an error on the world; returns status. */
+#if defined(__GNUC__)
+__attribute__((format(printf, 3, 4)))
+#endif
+SPH_INTERNAL int32_t sph__world_fail(sph_world *w, int32_t status,
+                                     const char *fmt, ...);
+
+#endif /* SPH_WORLD_H */

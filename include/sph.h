@@ -1,0 +1,252 @@
+/*
+** libsph - Smoothed Particle Hydrodynamics for liquids in 2-D and 3-D.
+**
+** This header is the whole public API. Units are SI throughout: metres,
+** seconds, kilograms, pascals; kinematic viscosity in m^2/s.
+**
+** Usage:
+**
+**     sph_world_def def = sph_default_world_def();
+**     def.scene_path = "scenes/dam_break_2d.ini";
+**     sph_world *w = NULL;
+**     int32_t rc = sph_world_create(&def, &w);
+**     if (rc != SPH_OK) {
+**         fprintf(stderr, "%s\n", sph_world_errmsg(w));  // w may be NULL
+**         sph_world_destroy(w);                           // NULL is a no-op
+**         return 1;
+**     }
+**     while (sph_world_time(w) < 1.0 && rc == SPH_OK)
+**         rc = sph_world_step(w);
+**     int64_t n = sph_world_count(w, SPH_FLUID);
+**     double *xyz = malloc(3 * n * sizeof *xyz);
+**     sph_world_read(w, SPH_FLUID, SPH_FIELD_POSITION, xyz, 3 * n);
+**     sph_world_destroy(w);
+**
+** Threads: one thread may call into one world at a time; different worlds
+** may be used from different threads at once (there is no global state).
+** sph_world_step parallelises internally with OpenMP; its results are
+** bit-identical for any thread count.
+**
+** Particle order: every read returns particles in creation order (the order
+** the scene generates them), whatever the solver does internally, so index k
+** names the same particle at every step.
+*/
+#ifndef SPH_H
+#define SPH_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#if defined(_WIN32) && defined(SPH_BUILD_SHARED)
+#define SPH_API __declspec(dllexport)
+#elif defined(__GNUC__)
+#define SPH_API __attribute__((visibility("default")))
+#else
+#define SPH_API
+#endif
+
+#define SPH_VERSION_MAJOR 1
+#define SPH_VERSION_MINOR 0
+#define SPH_VERSION_PATCH 0
+#define SPH_VERSION_STRING "1.0.0"
+/* MAJOR * 10000 + MINOR * 100 + PATCH; compare with sph_version(). */
+#define SPH_VERSION_NUMBER \
+    (SPH_VERSION_MAJOR * 10000 + SPH_VERSION_MINOR * 100 + SPH_VERSION_PATCH)
+
+/* SPH_VERSION_NUMBER of the library actually loaded. */
+SPH_API int32_t sph_version(void);
+/* SPH_VERSION_STRING of the library actually loaded. */
+SPH_API const char *sph_version_string(void);
+
+/*
+** Status codes. One table gives the enum, the names and the messages.
+** Functions that can fail return one of these (as int32_t for ABI
+** stability); details are in sph_world_errmsg().
+*/
+#define SPH_STATUS_MAP(X)                                                    \
+    X(OK, 0, "no error")                                                     \
+    X(ERROR_ARGUMENT, 1, "invalid argument")                                 \
+    X(ERROR_IO, 2, "cannot read the scene file")                             \
+    X(ERROR_SYNTAX, 3, "malformed scene line")                               \
+    X(ERROR_UNKNOWN_KEY, 4, "unknown section or key")                        \
+    X(ERROR_DUPLICATE, 5, "key given twice")                                 \
+    X(ERROR_VALUE, 6, "value of the wrong type")                             \
+    X(ERROR_RANGE, 7, "value out of range")                                  \
+    X(ERROR_MISSING, 8, "required key or section missing")                   \
+    X(ERROR_TOO_LARGE, 9, "scene too large for memory")                      \
+    X(ERROR_NOMEM, 10, "out of memory")                                      \
+    X(ERROR_UNSTABLE, 11, "simulation became unstable")                      \
+    X(ERROR_STATE, 12, "world is not usable")
+
+typedef enum sph_status {
+#define SPH_STATUS_ENUM_(name, value, text) SPH_##name = value,
+    SPH_STATUS_MAP(SPH_STATUS_ENUM_)
+#undef SPH_STATUS_ENUM_
+    SPH_STATUS_COUNT_
+} sph_status;
+
+/* "SPH_ERROR_RANGE" for SPH_ERROR_RANGE; "SPH_UNKNOWN_STATUS" otherwise. */
+SPH_API const char *sph_status_name(int32_t status);
+/* A short English description of a status ("value out of range"). */
+SPH_API const char *sph_status_string(int32_t status);
+
+/* Particle kinds. */
+enum { SPH_FLUID = 0, SPH_BOUNDARY = 1 };
+
+/* Fields for sph_world_read. Vector fields give 3 doubles per particle
+** (z = 0 in 2-D); scalar fields 1 double per particle. */
+enum {
+    SPH_FIELD_POSITION = 0, /* m */
+    SPH_FIELD_VELOCITY = 1, /* m/s; 0 for boundary particles */
+    SPH_FIELD_DENSITY = 2,  /* kg/m^3; boundary: rest density */
+    SPH_FIELD_PRESSURE = 3, /* Pa; boundary: 0 (pressure is mirrored) */
+    SPH_FIELD_VOLUME = 4,   /* m^d; fluid m/rho, boundary V_b (Akinci 2012) */
+    SPH_FIELD_COUNT_
+};
+
+/*
+** Allocator, Lua style: (ud, ptr, old_size, new_size). new_size == 0 frees
+** ptr and returns NULL; otherwise returns a block of new_size bytes (or NULL
+** when out of memory). The library only allocates (ptr == NULL) and frees.
+*/
+typedef void *(*sph_alloc_fn)(void *ud, void *ptr, size_t old_size,
+                              size_t new_size);
+
+/* How to create a world. Get one from sph_default_world_def(), then set
+** fields; new fields will be added at the end with neutral defaults. */
+typedef struct sph_world_def {
+    const char *scene_path; /* INI file to read, or the name used in messages
+                               when scene_text is set; NULL: "<string>" */
+    const char *scene_text; /* INI text in memory; NULL: read scene_path */
+    const char *const *overrides; /* "section.key=value", applied in order
+                                     after the scene, before building */
+    int32_t override_count;       /* entries in overrides, >= 0 */
+    int32_t threads;   /* OpenMP threads for this world; 0 = OpenMP default */
+    int64_t memory_limit; /* bytes a world may use; 0 = physical memory */
+    sph_alloc_fn alloc;   /* NULL: malloc/free */
+    void *alloc_ud;       /* passed to alloc */
+} sph_world_def;
+
+SPH_API sph_world_def sph_default_world_def(void);
+
+typedef struct sph_world sph_world;
+
+/*
+** Reads the scene, applies the overrides and builds the world. On success
+** *out is the new world. On failure *out is still a world in a failed state
+** that holds the message (file:line: key: reason), unless memory for the
+** handle itself was missing (then *out is NULL): read sph_world_errmsg(),
+** then sph_world_destroy() it. Other calls on a failed world return
+** SPH_ERROR_STATE.
+*/
+SPH_API int32_t sph_world_create(const sph_world_def *def, sph_world **out);
+/* Frees the world and all its memory. NULL is a no-op. */
+SPH_API void sph_world_destroy(sph_world *w);
+
+/* The last error message of the world; "" when there was none. The string
+** is owned by the world and valid until the next call on it. A NULL world
+** gives "out of memory". */
+SPH_API const char *sph_world_errmsg(const sph_world *w);
+
+/*
+** Advances the world by one time step. Returns SPH_ERROR_UNSTABLE when a
+** value became NaN or infinite or a fluid particle left the container (the
+** message names step, time and particle); the world keeps the state it
+** reached and can be read, but not stepped further.
+*/
+SPH_API int32_t sph_world_step(sph_world *w);
+
+/* Number of particles of a kind (SPH_FLUID or SPH_BOUNDARY); 0 for a NULL
+** or failed world. */
+SPH_API int64_t sph_world_count(const sph_world *w, int32_t kind);
+/* 2 or 3; 0 for a NULL or failed world. */
+SPH_API int32_t sph_world_dimension(const sph_world *w);
+/* Simulated time [s] reached. */
+SPH_API double sph_world_time(const sph_world *w);
+/* Steps taken. */
+SPH_API int64_t sph_world_step_count(const sph_world *w);
+
+/*
+** Copies one field of all particles of a kind into out, in creation order:
+** 3 doubles per particle for vector fields, 1 for scalars. capacity is the
+** number of doubles out can hold; SPH_ERROR_ARGUMENT if it is too small.
+*/
+SPH_API int32_t sph_world_read(sph_world *w, int32_t kind, int32_t field,
+                               double *out, int64_t capacity);
+
+/* Per-step figures, all simulated quantities (identical for any thread
+** count). Density figures are over fluid particles at the end of the step. */
+typedef struct sph_stats {
+    int64_t step;              /* steps taken */
+    double time;               /* simulated time [s] */
+    double dt;                 /* last time step [s] */
+    int64_t n_fluid;           /* fluid particles */
+    double avg_density;        /* mean density [kg/m^3] */
+    double max_density;        /* largest density [kg/m^3] */
+    double min_density;        /* smallest density [kg/m^3] */
+    double avg_density_error;  /* mean (rho - rho0) / rho0 */
+    double max_density_error;  /* largest (rho - rho0) / rho0 */
+    double kinetic_energy;     /* sum m v^2 / 2 [J] (per m in 2-D) */
+    double potential_energy;   /* -sum m g.x [J], zero at the origin */
+    double max_speed;          /* largest |v| [m/s] */
+    double max_acceleration;   /* largest |a| of the last step [m/s^2] */
+    double total_mass;         /* sum of fluid masses [kg] */
+    double momentum[3];        /* sum m v [kg m/s] */
+    double wall_force[3];      /* force of all boundaries on the fluid [N] */
+} sph_stats;
+
+/* Copies the statistics of the last step (or of the initial state) into
+** *out; size = sizeof(sph_stats) of the caller, so older callers work. */
+SPH_API int32_t sph_world_stats(const sph_world *w, sph_stats *out,
+                                size_t size);
+
+/* Wall-clock time spent per phase since creation (not simulated data: it
+** differs from run to run). */
+typedef struct sph_timings {
+    double neighbor_s;  /* binning and reordering [s] */
+    double density_s;   /* density and pressure [s] */
+    double force_s;     /* pressure, viscosity and boundary forces [s] */
+    double integrate_s; /* time step, integration, checks [s] */
+    int64_t steps;      /* steps timed */
+} sph_timings;
+
+SPH_API int32_t sph_world_timings(const sph_world *w, sph_timings *out,
+                                  size_t size);
+
+/* Threads used by sph_world_step, >= 1; 0 = OpenMP default. */
+SPH_API int32_t sph_world_set_threads(sph_world *w, int32_t threads);
+/* The thread count steps will use (the resolved default when 0 was set). */
+SPH_API int32_t sph_world_threads(const sph_world *w);
+
+/*
+** The value of a numeric scene key after overrides and defaults, e.g.
+** "simulation.end_time" or "output.frame_interval"; booleans give 0 or 1.
+** Keys of repeatable sections and vectors are not available here.
+*/
+SPH_API int32_t sph_world_get_number(sph_world *w, const char *key,
+                                     double *out);
+
+/* Description of one scene key, for documentation and tools. */
+typedef struct sph_key_info {
+    const char *section;    /* "simulation" */
+    const char *key;        /* "spacing" */
+    const char *type;       /* "number", "integer", "vector", "bool", "word" */
+    const char *default_value; /* as written in a scene; NULL: required */
+    const char *range;      /* "> 0", "2 or 3", ... */
+    const char *unit;       /* "m", "s", "" */
+    const char *doc;        /* one sentence */
+    int32_t repeatable;     /* 1 when the section may appear many times */
+} sph_key_info;
+
+/* Fills *out for key number index (0-based); SPH_ERROR_ARGUMENT past the
+** last key. */
+SPH_API int32_t sph_scene_key(int32_t index, sph_key_info *out);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* SPH_H */

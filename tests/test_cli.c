@@ -1,0 +1,301 @@
+/*
+** test_cli.c - the sph command: exit codes, messages, outputs written
+** whole, nothing written on bad input, byte-identical stats for any thread
+** count. Runs the binary named by $SPH_CLI (default ./sph).
+*/
+#define _POSIX_C_SOURCE 200809L
+
+#include "test_util.h"
+
+#include <stdio.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+static char g_tmp[256];
+
+static const char *cli(void)
+{
+    const char *c = getenv("SPH_CLI");
+    return c ? c : "./sph";
+}
+
+/* Runs `sph args` with stdout and stderr captured; returns the exit
+** status. */
+static int run(const char *args)
+{
+    char cmd[2048];
+    int rc;
+    snprintf(cmd, sizeof cmd, "%s %s >%s/out.txt 2>%s/err.txt", cli(), args,
+             g_tmp, g_tmp);
+    rc = system(cmd);
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+static char *slurp(const char *path, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    char *buf;
+    long n;
+    if (!f)
+        return NULL;
+    fseek(f, 0, SEEK_END);
+    n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    buf = (char *)malloc((size_t)n + 1);
+    if (fread(buf, 1, (size_t)n, f) != (size_t)n)
+        n = 0;
+    buf[n] = '\0';
+    fclose(f);
+    if (len)
+        *len = (size_t)n;
+    return buf;
+}
+
+static int contains(const char *file, const char *text)
+{
+    char path[512], *s;
+    int found;
+    snprintf(path, sizeof path, "%s/%s", g_tmp, file);
+    s = slurp(path, NULL);
+    found = s && strstr(s, text) != NULL;
+    if (!found)
+        print_error("%s lacks '%s': %s\n", file, text, s ? s : "(none)");
+    free(s);
+    return found;
+}
+
+static int exists(const char *rel)
+{
+    char path[512];
+    struct stat st;
+    snprintf(path, sizeof path, "%s/%s", g_tmp, rel);
+    return stat(path, &st) == 0;
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    snprintf(g_tmp, sizeof g_tmp, "/tmp/sph_cli_XXXXXX");
+    return mkdtemp(g_tmp) ? 0 : -1;
+}
+
+static int teardown(void **state)
+{
+    char cmd[300];
+    (void)state;
+    snprintf(cmd, sizeof cmd, "rm -rf %s", g_tmp);
+    return system(cmd) == 0 ? 0 : -1;
+}
+
+static void write_scene(const char *name, const char *text)
+{
+    char path[512];
+    FILE *f;
+    snprintf(path, sizeof path, "%s/%s", g_tmp, name);
+    f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    fclose(f);
+}
+
+static void test_cli_info(void **state)
+{
+    (void)state;
+    assert_int_equal(run("--version"), 0);
+    assert_true(contains("out.txt", SPH_VERSION_STRING));
+    assert_int_equal(run("--help"), 0);
+    assert_true(contains("out.txt", "--steps N"));
+    assert_int_equal(run("--keys"), 0);
+    assert_true(contains("out.txt", "`simulation.spacing`"));
+}
+
+/* scenes/README.md carries the key table exactly as --keys prints it. */
+static void test_cli_keys_documented(void **state)
+{
+    char path[512], *doc, *keys, *line, *save = NULL;
+    int rows = 0;
+    (void)state;
+    assert_int_equal(run("--keys"), 0);
+    snprintf(path, sizeof path, "%s/out.txt", g_tmp);
+    keys = slurp(path, NULL);
+    doc = slurp("scenes/README.md", NULL);
+    assert_non_null(keys);
+    assert_non_null(doc);
+    for (line = strtok_r(keys, "\n", &save); line;
+         line = strtok_r(NULL, "\n", &save)) {
+        if (!strstr(doc, line)) {
+            print_error("scenes/README.md lacks the row: %s\n"
+                        "(regenerate it with ./sph --keys)\n", line);
+            fail();
+        }
+        rows++;
+    }
+    assert_true(rows > 20);
+    free(keys);
+    free(doc);
+}
+
+static void test_cli_bad_arguments(void **state)
+{
+    char args[600];
+    (void)state;
+    assert_int_equal(run(""), 2);
+    assert_true(contains("err.txt", "no scene"));
+    assert_int_equal(run("scenes/hydrostatic_2d.ini --frobnicate"), 2);
+    assert_true(contains("err.txt", "--frobnicate"));
+    assert_int_equal(run("scenes/hydrostatic_2d.ini --steps ten"), 2);
+    assert_true(contains("err.txt", "--steps"));
+    assert_int_equal(run("scenes/hydrostatic_2d.ini --threads 0"), 2);
+    assert_int_equal(run("scenes/hydrostatic_2d.ini --steps"), 2);
+    assert_int_equal(run("a.ini b.ini"), 2);
+    /* bad input writes nothing */
+    snprintf(args, sizeof args,
+             "scenes/hydrostatic_2d.ini --set fluid.stiffness=-1 --out %s/o",
+             g_tmp);
+    assert_int_equal(run(args), 2);
+    assert_true(contains("err.txt", "fluid.stiffness"));
+    assert_false(exists("o"));
+    snprintf(args, sizeof args, "%s/missing.ini --out %s/o", g_tmp, g_tmp);
+    assert_int_equal(run(args), 2);
+    assert_true(contains("err.txt", "missing.ini"));
+    assert_false(exists("o"));
+    write_scene("bad.ini", "[simulation]\ndimension = 2\nspacing = x\n"
+                           "time_step = 1\nend_time = 1\n[fluid]\n"
+                           "density = 1\nstiffness = 1\nviscosity = 0\n"
+                           "[container]\nmin = 0 0\nmax = 1 1\n");
+    snprintf(args, sizeof args, "%s/bad.ini --out %s/o", g_tmp, g_tmp);
+    assert_int_equal(run(args), 2);
+    assert_true(contains("err.txt", "bad.ini:3: simulation.spacing"));
+    assert_false(exists("o"));
+}
+
+static void test_cli_run_outputs(void **state)
+{
+    char args[600], path[512], *pvd, *csv;
+    int lines = 0;
+    size_t i, len;
+    (void)state;
+    snprintf(args, sizeof args,
+             "scenes/slabs_2d.ini --steps 40 --quiet --threads 2 "
+             "--set output.frame_interval=0.002 --out %s/run", g_tmp);
+    assert_int_equal(run(args), 0);
+    assert_true(exists("run/stats.csv"));
+    assert_true(exists("run/boundary.vtp"));
+    assert_true(exists("run/fluid_000000.vtp"));
+    assert_true(exists("run/particles.pvd"));
+    assert_false(exists("run/stats.csv.part"));
+    assert_false(exists("run/particles.pvd.tmp"));
+    /* 40 steps of 2e-4 s = 8e-3 s: frames at 0, 2, 4, 6, 8 ms */
+    assert_true(exists("run/fluid_000004.vtp"));
+    assert_false(exists("run/fluid_000005.vtp"));
+    snprintf(path, sizeof path, "%s/run/particles.pvd", g_tmp);
+    pvd = slurp(path, NULL);
+    assert_non_null(strstr(pvd, "file=\"fluid_000004.vtp\""));
+    assert_non_null(strstr(pvd, "part=\"1\" file=\"boundary.vtp\""));
+    free(pvd);
+    snprintf(path, sizeof path, "%s/run/stats.csv", g_tmp);
+    csv = slurp(path, &len);
+    assert_true(strncmp(csv, "step,time,dt,n_fluid,avg_density,max_density,",
+                        45) == 0);
+    assert_non_null(strstr(csv, "avg_density_error,max_density_error,"
+                                "kinetic_energy,"));
+    assert_non_null(strstr(csv, "max_speed"));
+    for (i = 0; i < len; i++)
+        lines += csv[i] == '\n';
+    assert_int_equal(lines, 1 + 41); /* header, step 0 .. 40 */
+    free(csv);
+    /* a VTK frame is a whole XML file */
+    snprintf(path, sizeof path, "%s/run/fluid_000004.vtp", g_tmp);
+    csv = slurp(path, &len);
+    assert_non_null(strstr(csv, "NumberOfPoints=\"400\""));
+    assert_non_null(strstr(csv, "Name=\"velocity\" NumberOfComponents=\"3\""));
+    assert_true(len > 400 * 40);
+    assert_true(memcmp(csv + len - 11, "</VTKFile>\n", 11) == 0);
+    free(csv);
+}
+
+static void test_cli_thread_identity(void **state)
+{
+    char args[600], p1[512], p2[512], *a, *b;
+    size_t la, lb;
+    int t;
+    (void)state;
+    for (t = 1; t <= 2; t++) {
+        snprintf(args, sizeof args,
+                 "scenes/dam_break_2d.ini --steps 60 --quiet --threads %d "
+                 "--set output.frame_interval=0 --out %s/t%d", t, g_tmp, t);
+        assert_int_equal(run(args), 0);
+    }
+    snprintf(p1, sizeof p1, "%s/t1/stats.csv", g_tmp);
+    snprintf(p2, sizeof p2, "%s/t2/stats.csv", g_tmp);
+    a = slurp(p1, &la);
+    b = slurp(p2, &lb);
+    assert_true(la == lb && memcmp(a, b, la) == 0);
+    free(a);
+    free(b);
+    snprintf(p1, sizeof p1, "%s/t1/fluid_000001.vtp", g_tmp);
+    snprintf(p2, sizeof p2, "%s/t2/fluid_000001.vtp", g_tmp);
+    a = slurp(p1, &la);
+    b = slurp(p2, &lb);
+    assert_non_null(a);
+    assert_true(la == lb && memcmp(a, b, la) == 0);
+    free(a);
+    free(b);
+}
+
+static void test_cli_unstable(void **state)
+{
+    char args[600];
+    (void)state;
+    snprintf(args, sizeof args,
+             "scenes/hydrostatic_2d.ini --quiet --set simulation.adaptive=false "
+             "--set simulation.time_step=0.01 --set output.frame_interval=0.01 "
+             "--out %s/bad", g_tmp);
+    assert_int_equal(run(args), 3);
+    assert_true(contains("err.txt", "unstable at step"));
+    assert_true(contains("err.txt", "fluid particle"));
+    assert_true(exists("bad/fluid_000000.vtp"));
+    assert_true(exists("bad/fluid_000001.vtp"));
+    assert_true(exists("bad/stats.csv"));
+    assert_true(exists("bad/particles.pvd"));
+}
+
+static void test_cli_io_failure(void **state)
+{
+    char args[600];
+    (void)state;
+    write_scene("file", "x");
+    snprintf(args, sizeof args,
+             "scenes/hydrostatic_2d.ini --steps 1 --quiet --out %s/file/sub",
+             g_tmp);
+    assert_int_equal(run(args), 1);
+    assert_true(contains("err.txt", "cannot write"));
+}
+
+static void test_cli_summary(void **state)
+{
+    char args[600];
+    (void)state;
+    snprintf(args, sizeof args,
+             "scenes/single_particle_2d.ini --steps 5 --out %s/s", g_tmp);
+    assert_int_equal(run(args), 0);
+    assert_true(contains("out.txt", "particle-steps/s"));
+    assert_true(contains("out.txt", "1 fluid"));
+    assert_true(contains("out.txt", "density"));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_cli_info),
+        cmocka_unit_test(test_cli_keys_documented),
+        cmocka_unit_test(test_cli_bad_arguments),
+        cmocka_unit_test(test_cli_run_outputs),
+        cmocka_unit_test(test_cli_thread_identity),
+        cmocka_unit_test(test_cli_unstable),
+        cmocka_unit_test(test_cli_io_failure),
+        cmocka_unit_test(test_cli_summary),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}

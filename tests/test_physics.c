@@ -1,0 +1,172 @@
+/*
+** test_physics.c - the solver against figures derived by hand: free fall
+** under symplectic Euler, a particle that cannot pass a wall, exact mass,
+** momentum balance of a closed box, and hydrostatic pressure.
+*/
+#include "test_util.h"
+
+#include <math.h>
+#include <stdio.h>
+
+static const char *const LONE =
+    "[simulation]\ndimension = 2\nspacing = 0.01\ntime_step = 1e-3\n"
+    "end_time = 1\ngravity = 0 -9.81\n"
+    "[fluid]\ndensity = 1000\nstiffness = 1e5\nviscosity = 0\n"
+    "[container]\nmin = 0 0\nmax = 0.2 0.5\n"
+    "[particle]\nposition = 0.1 0.4\nvelocity = 0.05 0\n";
+
+/* Free fall. Symplectic Euler (v += dt g, then x += dt v) gives exactly
+** y_n = y0 + g dt^2 n(n+1)/2 = y0 + g t^2/2 + g t dt/2 and x_n = x0 + u t:
+** the analytic x0 + v0 t + g t^2/2 up to g t dt/2. A lone particle has
+** density m W(0) < rho0, so its pressure is 0, until the wall is within
+** the support 2h: wall particles at y = -h/2 reach up to y = 1.5 h. */
+static void test_free_fall(void **state)
+{
+    sph_world *w = make_world(LONE, NULL, 0, 1);
+    const double g = -9.81, dt = 1e-3, h = 0.01;
+    int n, checked = 0;
+    (void)state;
+    for (n = 1; n <= 400; n++) {
+        double x[3], t = n * dt, exact;
+        assert_int_equal(sph_world_step(w), SPH_OK);
+        assert_int_equal(sph_world_read(w, SPH_FLUID, SPH_FIELD_POSITION, x,
+                                        3), SPH_OK);
+        exact = 0.4 + 0.5 * g * t * t;
+        if (x[1] < 1.5 * h + 0.01)
+            break;
+        assert_near(x[1], 0.4 + g * dt * dt * n * (n + 1) / 2.0, 1e-12);
+        assert_near(x[1], exact, fabs(g) * t * dt / 2.0 + 1e-12);
+        assert_near(x[0], 0.1 + 0.05 * t, 1e-12);
+        checked++;
+    }
+    assert_true(checked > 250); /* fell ~0.37 m in ~0.27 s */
+    sph_world_destroy(w);
+}
+
+/* The particle never passes the wall: over a whole second it stays above
+** the centres of the first wall layer (y = -h/2) and bounces back. It must
+** dip below the wall's face y = 0: alone, its density is m W(0) =
+** 0.45 rho0, and pressure only starts once the wall's particles add the
+** missing 0.55 rho0 (with k = 3e4 it sinks to the layer; see the scene). */
+static void test_wall_holds(void **state)
+{
+    sph_world *w = make_world(LONE, NULL, 0, 1);
+    double ymin = 1, vmax_up = 0;
+    int n;
+    (void)state;
+    for (n = 0; n < 1000; n++) {
+        double x[3], v[3];
+        assert_int_equal(sph_world_step(w), SPH_OK);
+        sph_world_read(w, SPH_FLUID, SPH_FIELD_POSITION, x, 3);
+        sph_world_read(w, SPH_FLUID, SPH_FIELD_VELOCITY, v, 3);
+        ymin = x[1] < ymin ? x[1] : ymin;
+        vmax_up = v[1] > vmax_up ? v[1] : vmax_up;
+    }
+    print_message("lowest y %.5f m, fastest rebound %.3f m/s\n", ymin,
+                  vmax_up);
+    assert_true(ymin > -0.005);
+    assert_true(vmax_up > 0.5);
+    sph_world_destroy(w);
+}
+
+/* Closed box, zero viscosity: the pressure forces of (2.7) are
+** antisymmetric pair by pair, so the fluid's momentum changes only by
+** gravity and the walls: P(t) - P(0) = sum dt (M g + F_wall), to rounding.
+** Mass is N rho0 h^2 exactly at every step. */
+static void test_momentum_balance(void **state)
+{
+    static const char *slosh =
+        "[simulation]\ndimension = 2\nspacing = 0.01\ntime_step = 5e-4\n"
+        "end_time = 1\nadaptive = true\n"
+        "[fluid]\ndensity = 1000\nstiffness = 1e5\nviscosity = 0\n"
+        "[container]\nmin = 0 0\nmax = 0.4 0.3\n"
+        "[fluid_block]\nmin = 0 0\nmax = 0.2 0.15\nvelocity = 0.5 0\n";
+    sph_world *w = make_world(slosh, NULL, 0, 2);
+    sph_stats s0, s;
+    double J[2] = {0, 0}, scale = 0, mass;
+    int n, a;
+    (void)state;
+    sph_world_stats(w, &s0, sizeof s0);
+    mass = 20 * 15 * 1000.0 * 0.01 * 0.01;
+    for (n = 0; n < 1500; n++) {
+        assert_int_equal(sph_world_step(w), SPH_OK);
+        sph_world_stats(w, &s, sizeof s);
+        assert_true(s.total_mass == mass);
+        J[0] += s.dt * s.wall_force[0];
+        J[1] += s.dt * (mass * -9.81 + s.wall_force[1]);
+        scale += s.dt * mass * 9.81;
+    }
+    for (a = 0; a < 2; a++) {
+        double dp = s.momentum[a] - s0.momentum[a];
+        print_message("axis %d: dP %.9g, impulse %.9g, difference %.3g of "
+                      "M g t\n", a, dp, J[a], (dp - J[a]) / scale);
+        assert_near(dp, J[a], 1e-9 * scale);
+    }
+    /* the fluid hit a wall: the test saw wall forces */
+    assert_true(fabs(J[0]) > 0.1 * fabs(s0.momentum[0]));
+    sph_world_destroy(w);
+}
+
+/* Hydrostatic column (scenes/hydrostatic_2d.ini): once settled, pressure
+** rises with depth at rho0 g within 5 %. The fit leaves out 4 rows at the
+** bottom and 6 at the surface, where the kernel support is cut. */
+static void test_hydrostatic(void **state)
+{
+    sph_world_def def = sph_default_world_def();
+    sph_world *w = NULL;
+    const char *sets[] = {"simulation.end_time=2"};
+    double end, *x, *p, sx = 0, sy = 0, sxx = 0, sxy = 0, ytop = 0, slope;
+    double h = 0.005, rho0g = 1000 * 9.81;
+    int64_t n, i, m = 0;
+    sph_stats s;
+    (void)state;
+    def.scene_path = "scenes/hydrostatic_2d.ini";
+    def.overrides = sets;
+    def.override_count = 1;
+    assert_int_equal(sph_world_create(&def, &w), SPH_OK);
+    assert_int_equal(sph_world_get_number(w, "simulation.end_time", &end),
+                     SPH_OK);
+    while (sph_world_time(w) < end)
+        assert_int_equal(sph_world_step(w), SPH_OK);
+    sph_world_stats(w, &s, sizeof s);
+    /* settled: kinetic energy a millionth of M g H */
+    assert_true(s.kinetic_energy < 1e-6 * s.total_mass * 9.81 * 0.2);
+    n = sph_world_count(w, SPH_FLUID);
+    x = read_field(w, SPH_FLUID, SPH_FIELD_POSITION);
+    p = read_field(w, SPH_FLUID, SPH_FIELD_PRESSURE);
+    for (i = 0; i < n; i++)
+        ytop = x[3 * i + 1] > ytop ? x[3 * i + 1] : ytop;
+    for (i = 0; i < n; i++) {
+        double y = x[3 * i + 1];
+        if (y < 4 * h || y > ytop - 6 * h)
+            continue;
+        sx += y;
+        sy += p[i];
+        sxx += y * y;
+        sxy += y * p[i];
+        m++;
+    }
+    slope = (m * sxy - sx * sy) / (m * sxx - sx * sx);
+    print_message("dp/dy = %.1f Pa/m over %lld particles, rho0 g = %.1f "
+                  "(ratio %.4f)\n", -slope, (long long)m, rho0g,
+                  -slope / rho0g);
+    assert_true(m > 300);
+    assert_near(-slope / rho0g, 1.0, 0.05);
+    /* the walls carry the weight */
+    assert_near(s.wall_force[1], s.total_mass * 9.81,
+                1e-3 * s.total_mass * 9.81);
+    free(x);
+    free(p);
+    sph_world_destroy(w);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_free_fall),
+        cmocka_unit_test(test_wall_holds),
+        cmocka_unit_test(test_momentum_balance),
+        cmocka_unit_test(test_hydrostatic),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,351 @@
+/*
+** test_scene.c - the scene format: every class of error returns its status
+** and a message naming file:line (or the override) and the key; defaults,
+** overrides and the key table work.
+*/
+#include "test_util.h"
+
+#include <stdio.h>
+
+/* The base scene, one line an entry; tests replace or add lines. */
+static const char *const BASE[] = {
+    "[simulation]",      /* 1 */
+    "dimension = 2",     /* 2 */
+    "spacing = 0.01",    /* 3 */
+    "time_step = 1e-4",  /* 4 */
+    "end_time = 0.1",    /* 5 */
+    "[fluid]",           /* 6 */
+    "density = 1000",    /* 7 */
+    "stiffness = 1e4",   /* 8 */
+    "viscosity = 1e-3",  /* 9 */
+    "[container]",       /* 10 */
+    "min = 0 0",         /* 11 */
+    "max = 0.2 0.2",     /* 12 */
+    "[fluid_block]",     /* 13 */
+    "min = 0 0",         /* 14 */
+    "max = 0.1 0.1",     /* 15 */
+};
+#define BASE_LINES 15
+
+/* The base with line `line` (1-based) replaced by `with` (NULL: kept;
+** "" removes it) and `extra` appended. */
+static char *scene(int line, const char *with, const char *extra)
+{
+    static char buf[4096];
+    size_t used = 0;
+    int i;
+    for (i = 1; i <= BASE_LINES; i++) {
+        const char *l = (i == line && with) ? with : BASE[i - 1];
+        used += (size_t)snprintf(buf + used, sizeof buf - used, "%s\n", l);
+    }
+    if (extra)
+        snprintf(buf + used, sizeof buf - used, "%s", extra);
+    return buf;
+}
+
+static void expect(const char *text, const char *const *sets, int count,
+                   int32_t status, const char *part1, const char *part2)
+{
+    sph_world_def def = sph_default_world_def();
+    sph_world *w = NULL;
+    int32_t rc;
+    const char *msg;
+    def.scene_text = text;
+    def.scene_path = "test.ini";
+    def.overrides = sets;
+    def.override_count = count;
+    rc = sph_world_create(&def, &w);
+    msg = sph_world_errmsg(w);
+    if (rc != status || (part1 && !strstr(msg, part1)) ||
+        (part2 && !strstr(msg, part2))) {
+        print_error("got %s '%s'; wanted %s with '%s' and '%s'\n",
+                    sph_status_name(rc), msg, sph_status_name(status),
+                    part1 ? part1 : "", part2 ? part2 : "");
+        sph_world_destroy(w);
+        fail();
+    }
+    /* a failed world refuses work */
+    if (status != SPH_OK) {
+        double x;
+        assert_non_null(w);
+        assert_int_equal(sph_world_step(w), SPH_ERROR_STATE);
+        assert_int_equal(sph_world_read(w, SPH_FLUID, SPH_FIELD_DENSITY, &x,
+                                        1), SPH_ERROR_STATE);
+        assert_int_equal(sph_world_count(w, SPH_FLUID), 0);
+    }
+    sph_world_destroy(w);
+}
+
+static void test_scene_valid(void **state)
+{
+    (void)state;
+    expect(scene(0, NULL, NULL), NULL, 0, SPH_OK, NULL, NULL);
+    /* comments, blank lines, CRLF, inline comments, tabs */
+    expect(scene(3, "spacing\t=  0.01   # h [m]\r", "\n; note\n\n"), NULL, 0,
+           SPH_OK, NULL, NULL);
+    expect(scene(13, "[fluid_block]   ; first block", NULL), NULL, 0, SPH_OK,
+           NULL, NULL);
+}
+
+static void test_scene_io(void **state)
+{
+    sph_world_def def = sph_default_world_def();
+    sph_world *w = NULL;
+    (void)state;
+    def.scene_path = "no/such/scene.ini";
+    assert_int_equal(sph_world_create(&def, &w), SPH_ERROR_IO);
+    assert_non_null(strstr(sph_world_errmsg(w), "no/such/scene.ini"));
+    sph_world_destroy(w);
+    /* a definition without any scene */
+    def.scene_path = NULL;
+    assert_int_equal(sph_world_create(&def, &w), SPH_ERROR_ARGUMENT);
+    sph_world_destroy(w);
+    assert_int_equal(sph_world_create(&def, NULL), SPH_ERROR_ARGUMENT);
+}
+
+static void test_scene_syntax(void **state)
+{
+    (void)state;
+    expect(scene(8, "stiffness 1e4", NULL), NULL, 0, SPH_ERROR_SYNTAX,
+           "test.ini:8:", "key = value");
+    expect(scene(6, "[fluid", NULL), NULL, 0, SPH_ERROR_SYNTAX,
+           "test.ini:6:", "section");
+    expect(scene(6, "[fl uid]", NULL), NULL, 0, SPH_ERROR_SYNTAX,
+           "test.ini:6:", "fl uid");
+    expect(scene(8, "stiff-ness = 1e4", NULL), NULL, 0, SPH_ERROR_SYNTAX,
+           "test.ini:8:", "stiff-ness");
+    expect(scene(1, "dimension = 2", NULL), NULL, 0, SPH_ERROR_SYNTAX,
+           "test.ini:1:", "before any [section]");
+}
+
+static void test_scene_unknown(void **state)
+{
+    (void)state;
+    expect(scene(8, "stifness = 1e4", NULL), NULL, 0, SPH_ERROR_UNKNOWN_KEY,
+           "test.ini:8:", "fluid.stifness");
+    expect(scene(0, NULL, "[boundary]\nlayers = 2\n"), NULL, 0,
+           SPH_ERROR_UNKNOWN_KEY, "test.ini:16:", "[boundary]");
+}
+
+static void test_scene_duplicate(void **state)
+{
+    (void)state;
+    expect(scene(9, "stiffness = 2e4", NULL), NULL, 0, SPH_ERROR_DUPLICATE,
+           "test.ini:9:", "fluid.stiffness");
+    expect(scene(0, NULL, "[fluid]\ndensity = 1\n"), NULL, 0,
+           SPH_ERROR_DUPLICATE, "test.ini:16:", "[fluid]");
+}
+
+static void test_scene_value(void **state)
+{
+    (void)state;
+    expect(scene(8, "stiffness = abc", NULL), NULL, 0, SPH_ERROR_VALUE,
+           "test.ini:8:", "fluid.stiffness");
+    expect(scene(8, "stiffness = 1e4x", NULL), NULL, 0, SPH_ERROR_VALUE,
+           "test.ini:8:", "fluid.stiffness");
+    expect(scene(8, "stiffness = nan", NULL), NULL, 0, SPH_ERROR_VALUE,
+           "test.ini:8:", "fluid.stiffness");
+    expect(scene(8, "stiffness = 1e999", NULL), NULL, 0, SPH_ERROR_VALUE,
+           "test.ini:8:", "fluid.stiffness");
+    expect(scene(8, "stiffness =", NULL), NULL, 0, SPH_ERROR_VALUE,
+           "test.ini:8:", "fluid.stiffness");
+    expect(scene(2, "dimension = 2.5", NULL), NULL, 0, SPH_ERROR_VALUE,
+           "test.ini:2:", "simulation.dimension");
+    expect(scene(12, "max = 0.2 0.2 0.2", NULL), NULL, 0, SPH_ERROR_VALUE,
+           "test.ini:12:", "container.max");
+    expect(scene(11, "min = 0", NULL), NULL, 0, SPH_ERROR_VALUE,
+           "test.ini:11:", "container.min");
+    expect(scene(0, NULL, "[output]\nboundary = maybe\n"), NULL, 0,
+           SPH_ERROR_VALUE, "test.ini:17:", "output.boundary");
+    expect(scene(0, NULL, "[particle]\nposition = 0.1 y\n"), NULL, 0,
+           SPH_ERROR_VALUE, "test.ini:17:", "particle.position");
+    expect(scene(12, "max = 0.2 0.2\n[simulation]", NULL), NULL, 0,
+           SPH_ERROR_DUPLICATE, "test.ini:13:", "[simulation]");
+    expect(scene(0, NULL, "periodic = w\n"), NULL, 0, SPH_ERROR_UNKNOWN_KEY,
+           "test.ini:16:", "fluid_block.periodic");
+    expect(scene(12, "max = 0.2 0.2\nperiodic = z", NULL), NULL, 0,
+           SPH_ERROR_VALUE, "test.ini:13:", "container.periodic");
+}
+
+static void test_scene_range(void **state)
+{
+    (void)state;
+    expect(scene(3, "spacing = 0", NULL), NULL, 0, SPH_ERROR_RANGE,
+           "test.ini:3:", "simulation.spacing");
+    expect(scene(3, "spacing = -0.01", NULL), NULL, 0, SPH_ERROR_RANGE,
+           "test.ini:3:", "simulation.spacing");
+    expect(scene(2, "dimension = 4", NULL), NULL, 0, SPH_ERROR_RANGE,
+           "test.ini:2:", "simulation.dimension");
+    expect(scene(4, "time_step = -1e-4", NULL), NULL, 0, SPH_ERROR_RANGE,
+           "test.ini:4:", "simulation.time_step");
+    expect(scene(9, "viscosity = -1", NULL), NULL, 0, SPH_ERROR_RANGE,
+           "test.ini:9:", "fluid.viscosity");
+    expect(scene(7, "density = 0", NULL), NULL, 0, SPH_ERROR_RANGE,
+           "test.ini:7:", "fluid.density");
+    expect(scene(5, "end_time = 0.1\ncfl = 1.5", NULL), NULL, 0,
+           SPH_ERROR_RANGE, "test.ini:6:", "simulation.cfl");
+    expect(scene(12, "max = 0.2 0.2\nlayers = 1", NULL), NULL, 0,
+           SPH_ERROR_RANGE, "test.ini:13:", "container.layers");
+    /* geometry that does not fit */
+    expect(scene(15, "max = 0.3 0.1", NULL), NULL, 0, SPH_ERROR_RANGE,
+           "test.ini:13:", "fluid_block");
+    expect(scene(15, "max = 0.1 -0.1", NULL), NULL, 0, SPH_ERROR_RANGE,
+           "test.ini:13:", "fluid_block.max");
+    expect(scene(15, "max = 0.1 0.005", NULL), NULL, 0, SPH_ERROR_RANGE,
+           "test.ini:13:", "thinner than one spacing");
+    expect(scene(12, "max = -0.2 0.2", NULL), NULL, 0, SPH_ERROR_RANGE,
+           "test.ini:10:", "container.max");
+    expect(scene(0, NULL, "[fluid_block]\nmin = 0.05 0.05\nmax = 0.15 0.15\n"),
+           NULL, 0, SPH_ERROR_RANGE, "test.ini:16:", "overlaps");
+    expect(scene(0, NULL, "[particle]\nposition = 0.1 0.25\n"), NULL, 0,
+           SPH_ERROR_RANGE, "test.ini:16:", "particle.position");
+    expect(scene(0, NULL, "[obstacle]\nmin = 0.1 0.1\nmax = 0.3 0.3\n"), NULL,
+           0, SPH_ERROR_RANGE, "test.ini:16:", "obstacle");
+    expect(scene(12, "max = 0.205 0.2\nperiodic = x", NULL), NULL, 0,
+           SPH_ERROR_RANGE, "test.ini:10:", "container.periodic");
+    expect(scene(12, "max = 0.05 0.2\nperiodic = x", NULL), NULL,
+           0, SPH_ERROR_RANGE, "test.ini:10:", "under 6 spacings");
+}
+
+static void test_scene_missing(void **state)
+{
+    (void)state;
+    expect(scene(8, "", NULL), NULL, 0, SPH_ERROR_MISSING, "test.ini:6:",
+           "'stiffness'");
+    expect(scene(2, "", NULL), NULL, 0, SPH_ERROR_MISSING, "test.ini:1:",
+           "'dimension'");
+    expect(scene(15, "", NULL), NULL, 0, SPH_ERROR_MISSING, "test.ini:13:",
+           "'max'");
+    {
+        /* no [fluid] section at all */
+        char *t = scene(0, NULL, NULL);
+        char *f = strstr(t, "[fluid]\n");
+        memcpy(f, "[fluix]", 7);
+        expect(t, NULL, 0, SPH_ERROR_UNKNOWN_KEY, "test.ini:6:", "[fluix]");
+    }
+    expect(scene(13, "[obstacle]", NULL), NULL, 0, SPH_ERROR_MISSING,
+           "test.ini:10:", "no fluid");
+}
+
+static void test_scene_too_large(void **state)
+{
+    sph_world_def def = sph_default_world_def();
+    sph_world *w = NULL;
+    (void)state;
+    /* 1e-6 m in a 0.1 m block: 1e10 particles, past any index */
+    expect(scene(3, "spacing = 1e-6", NULL), NULL, 0, SPH_ERROR_TOO_LARGE,
+           "test.ini:3:", "simulation.spacing");
+    /* 1e-4 m: 1e6 particles, but a memory limit of 1 MB */
+    def.scene_text = scene(3, "spacing = 1e-4", NULL);
+    def.scene_path = "test.ini";
+    def.memory_limit = 1 << 20;
+    assert_int_equal(sph_world_create(&def, &w), SPH_ERROR_TOO_LARGE);
+    assert_non_null(strstr(sph_world_errmsg(w), "test.ini:3:"));
+    assert_non_null(strstr(sph_world_errmsg(w), "GiB"));
+    sph_world_destroy(w);
+}
+
+static void test_scene_overrides(void **state)
+{
+    const char *ok[] = {"fluid.stiffness=2e4", "output.frame_interval = 0.5",
+                        "fluid_block.max=0.05 0.1"};
+    const char *bad_value[] = {"fluid.stiffness=soft"};
+    const char *bad_key[] = {"fluid.stifness=1"};
+    const char *bad_form[] = {"fluid-stiffness"};
+    const char *two_blocks[] = {"fluid_block.max=0.05 0.05"};
+    const char *indexed[] = {"fluid_block[1].max=0.2 0.15",
+                             "fluid_block[0].max=0.1 0.05"};
+    const char *past[] = {"fluid_block[2].max=0.2 0.05"};
+    const char *new_section[] = {"output.stats_interval=5"};
+    sph_world *w;
+    double v;
+    (void)state;
+    w = make_world(scene(0, NULL, NULL), ok, 3, 1);
+    assert_int_equal(sph_world_get_number(w, "fluid.stiffness", &v), SPH_OK);
+    assert_near(v, 2e4, 0);
+    assert_int_equal(sph_world_get_number(w, "output.frame_interval", &v),
+                     SPH_OK);
+    assert_near(v, 0.5, 0);
+    assert_int_equal(sph_world_count(w, SPH_FLUID), 5 * 10);
+    /* defaults */
+    assert_int_equal(sph_world_get_number(w, "simulation.cfl", &v), SPH_OK);
+    assert_near(v, 0.4, 0);
+    assert_int_equal(sph_world_get_number(w, "container.layers", &v), SPH_OK);
+    assert_near(v, 2, 0);
+    assert_int_equal(sph_world_get_number(w, "fluid.clamp_negative_pressure",
+                                          &v), SPH_OK);
+    assert_near(v, 1, 0);
+    assert_int_equal(sph_world_get_number(w, "fluid.boundary_viscosity", &v),
+                     SPH_OK);
+    assert_near(v, 1e-3, 0);
+    assert_int_equal(sph_world_get_number(w, "fluid.nothing", &v),
+                     SPH_ERROR_ARGUMENT);
+    assert_int_equal(sph_world_get_number(w, "container.min", &v),
+                     SPH_ERROR_ARGUMENT);
+    assert_int_equal(sph_world_get_number(w, "nodot", &v),
+                     SPH_ERROR_ARGUMENT);
+    sph_world_destroy(w);
+    w = make_world(scene(0, NULL, NULL), new_section, 1, 1);
+    assert_int_equal(sph_world_get_number(w, "output.stats_interval", &v),
+                     SPH_OK);
+    assert_near(v, 5, 0);
+    sph_world_destroy(w);
+
+    expect(scene(0, NULL, NULL), bad_value, 1, SPH_ERROR_VALUE,
+           "override 1 'fluid.stiffness=soft'", "fluid.stiffness");
+    expect(scene(0, NULL, NULL), bad_key, 1, SPH_ERROR_UNKNOWN_KEY,
+           "override 1", "fluid.stifness");
+    expect(scene(0, NULL, NULL), bad_form, 1, SPH_ERROR_SYNTAX,
+           "fluid-stiffness", "section.key=value");
+    {
+        const char *extra = "[fluid_block]\nmin = 0.1 0.1\nmax = 0.2 0.2\n";
+        expect(scene(0, NULL, extra), two_blocks, 1, SPH_ERROR_SYNTAX,
+               "fluid_block[N]", NULL);
+        w = make_world(scene(0, NULL, extra), indexed, 2, 1);
+        /* 10 x 5 + 10 x 5 */
+        assert_int_equal(sph_world_count(w, SPH_FLUID), 100);
+        sph_world_destroy(w);
+        expect(scene(0, NULL, extra), past, 1, SPH_ERROR_RANGE,
+               "no instance 2", NULL);
+    }
+}
+
+static void test_scene_keys_table(void **state)
+{
+    sph_key_info k;
+    int32_t i, found = 0;
+    (void)state;
+    for (i = 0; sph_scene_key(i, &k) == SPH_OK; i++) {
+        assert_non_null(k.section);
+        assert_non_null(k.doc);
+        assert_true(strlen(k.doc) > 10);
+        if (strcmp(k.section, "simulation") == 0 &&
+            strcmp(k.key, "spacing") == 0) {
+            found = 1;
+            assert_null(k.default_value); /* required */
+            assert_string_equal(k.unit, "m");
+        }
+    }
+    assert_true(found);
+    assert_true(i > 20);
+    assert_int_equal(sph_scene_key(i, &k), SPH_ERROR_ARGUMENT);
+    assert_int_equal(sph_scene_key(-1, &k), SPH_ERROR_ARGUMENT);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_scene_valid),
+        cmocka_unit_test(test_scene_io),
+        cmocka_unit_test(test_scene_syntax),
+        cmocka_unit_test(test_scene_unknown),
+        cmocka_unit_test(test_scene_duplicate),
+        cmocka_unit_test(test_scene_value),
+        cmocka_unit_test(test_scene_range),
+        cmocka_unit_test(test_scene_missing),
+        cmocka_unit_test(test_scene_too_large),
+        cmocka_unit_test(test_scene_overrides),
+        cmocka_unit_test(test_scene_keys_table),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

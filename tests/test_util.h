@@ -1,0 +1,94 @@
+/*
+** test_util.h - helpers shared by the cmocka tests.
+*/
+#ifndef SPH_TEST_UTIL_H
+#define SPH_TEST_UTIL_H
+
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "sph.h"
+
+/* Asserts |a - b| <= tol, printing both on failure. */
+#define assert_near(a, b, tol)                                               \
+    do {                                                                     \
+        double a_ = (a), b_ = (b), t_ = (tol);                               \
+        if (!(a_ - b_ <= t_ && b_ - a_ <= t_)) {                             \
+            print_error("%s = %.12g, expected %.12g +- %.3g\n", #a, a_, b_,  \
+                        t_);                                                 \
+            fail();                                                          \
+        }                                                                    \
+    } while (0)
+
+/* Creates a world from scene text with overrides; fails the test unless it
+** succeeds. */
+static inline sph_world *make_world(const char *text, const char *const *sets,
+                                    int count, int threads)
+{
+    sph_world_def def = sph_default_world_def();
+    sph_world *w = NULL;
+    int32_t rc;
+    def.scene_text = text;
+    def.scene_path = "test.ini";
+    def.overrides = sets;
+    def.override_count = count;
+    def.threads = threads;
+    rc = sph_world_create(&def, &w);
+    if (rc != SPH_OK) {
+        print_error("create: %s: %s\n", sph_status_name(rc),
+                    sph_world_errmsg(w));
+        sph_world_destroy(w);
+        fail();
+    }
+    return w;
+}
+
+/* Reads a fluid field into a new buffer (3 doubles per particle for
+** vectors). */
+static inline double *read_field(sph_world *w, int32_t kind, int32_t field)
+{
+    int64_t n = sph_world_count(w, kind);
+    int64_t width =
+        (field == SPH_FIELD_POSITION || field == SPH_FIELD_VELOCITY) ? 3 : 1;
+    double *buf = (double *)malloc((size_t)(n * width + 1) * sizeof *buf);
+    assert_non_null(buf);
+    assert_int_equal(sph_world_read(w, kind, field, buf, n * width), SPH_OK);
+    return buf;
+}
+
+static inline uint64_t fnv1a(uint64_t h, const void *data, size_t n)
+{
+    const unsigned char *p = (const unsigned char *)data;
+    size_t i;
+    for (i = 0; i < n; i++) {
+        h ^= p[i];
+        h *= 1099511628211ULL;
+    }
+    return h;
+}
+
+/* Hash of the whole fluid state (positions, velocities, densities,
+** pressures) and of the statistics, bit by bit. */
+static inline uint64_t state_hash(sph_world *w)
+{
+    uint64_t h = 14695981039346656037ULL;
+    int64_t n = sph_world_count(w, SPH_FLUID);
+    int32_t f;
+    sph_stats s;
+    for (f = 0; f < 4; f++) {
+        double *b = read_field(w, SPH_FLUID, f);
+        h = fnv1a(h, b, (size_t)(n * (f < 2 ? 3 : 1)) * sizeof *b);
+        free(b);
+    }
+    assert_int_equal(sph_world_stats(w, &s, sizeof s), SPH_OK);
+    h = fnv1a(h, &s, sizeof s);
+    return h;
+}
+
+#endif

@@ -1,0 +1,397 @@
+/*
+** test_world.c - the C ABI: version, status table, handles, reads in
+** creation order, boundary volumes, determinism across thread counts, two
+** worlds in one process, allocation failures, instability reports.
+*/
+#include "test_util.h"
+
+#include <math.h>
+#include <stdio.h>
+
+#define PI 3.14159265358979323846
+
+static const char *const BOX_2D =
+    "[simulation]\ndimension = 2\nspacing = 0.01\ntime_step = 2e-4\n"
+    "end_time = 1\n"
+    "[fluid]\ndensity = 1000\nstiffness = 1e5\nviscosity = 1e-3\n"
+    "[container]\nmin = 0 0\nmax = 0.2 0.2\n"
+    "[fluid_block]\nmin = 0 0\nmax = 0.1 0.1\n";
+
+static const char *const BOX_3D =
+    "[simulation]\ndimension = 3\nspacing = 0.02\ntime_step = 4e-4\n"
+    "end_time = 1\nadaptive = true\n"
+    "[fluid]\ndensity = 1000\nstiffness = 1e5\nviscosity = 1e-3\n"
+    "[container]\nmin = 0 0 0\nmax = 0.3 0.3 0.2\n"
+    "[fluid_block]\nmin = 0 0 0\nmax = 0.12 0.16 0.12\n";
+
+static void test_version(void **state)
+{
+    (void)state;
+    assert_int_equal(sph_version(), SPH_VERSION_NUMBER);
+    assert_string_equal(sph_version_string(), SPH_VERSION_STRING);
+    assert_int_equal(SPH_VERSION_NUMBER, SPH_VERSION_MAJOR * 10000 +
+                                             SPH_VERSION_MINOR * 100 +
+                                             SPH_VERSION_PATCH);
+}
+
+static void test_status_table(void **state)
+{
+    int32_t s, t;
+    (void)state;
+    assert_string_equal(sph_status_name(SPH_OK), "SPH_OK");
+    assert_string_equal(sph_status_name(SPH_ERROR_RANGE), "SPH_ERROR_RANGE");
+    assert_string_equal(sph_status_string(SPH_ERROR_UNSTABLE),
+                        "simulation became unstable");
+    assert_string_equal(sph_status_name(999), "SPH_UNKNOWN_STATUS");
+    assert_string_equal(sph_status_string(-1), "unknown status");
+    for (s = 0; s < SPH_STATUS_COUNT_; s++)
+        for (t = s + 1; t < SPH_STATUS_COUNT_; t++) {
+            assert_string_not_equal(sph_status_name(s), sph_status_name(t));
+            assert_string_not_equal(sph_status_string(s),
+                                    sph_status_string(t));
+        }
+}
+
+static void test_null_handles(void **state)
+{
+    sph_stats st;
+    double x;
+    (void)state;
+    sph_world_destroy(NULL);
+    assert_string_equal(sph_world_errmsg(NULL), "out of memory");
+    assert_int_equal(sph_world_step(NULL), SPH_ERROR_ARGUMENT);
+    assert_int_equal(sph_world_count(NULL, SPH_FLUID), 0);
+    assert_int_equal(sph_world_dimension(NULL), 0);
+    assert_int_equal(sph_world_read(NULL, 0, 0, &x, 1), SPH_ERROR_ARGUMENT);
+    assert_int_equal(sph_world_stats(NULL, &st, sizeof st),
+                     SPH_ERROR_ARGUMENT);
+    assert_int_equal(sph_world_set_threads(NULL, 1), SPH_ERROR_ARGUMENT);
+}
+
+/* Reads come in creation order: block particles on the lattice
+** min + (i + 1/2) h, x fastest, before and after steps reorder them. */
+static void test_read_creation_order(void **state)
+{
+    sph_world *w = make_world(BOX_2D, NULL, 0, 2);
+    double *x, *small;
+    int64_t n = sph_world_count(w, SPH_FLUID), i;
+    (void)state;
+    assert_int_equal(n, 100);
+    assert_int_equal(sph_world_dimension(w), 2);
+    x = read_field(w, SPH_FLUID, SPH_FIELD_POSITION);
+    for (i = 0; i < n; i++) {
+        assert_near(x[3 * i], 0.005 + 0.01 * (double)(i % 10), 1e-15);
+        assert_near(x[3 * i + 1], 0.005 + 0.01 * (double)(i / 10), 1e-15);
+        assert_near(x[3 * i + 2], 0.0, 0.0);
+    }
+    free(x);
+    for (i = 0; i < 50; i++)
+        assert_int_equal(sph_world_step(w), SPH_OK);
+    x = read_field(w, SPH_FLUID, SPH_FIELD_POSITION);
+    /* 50 steps of 2e-4 s: each particle moved well under a spacing */
+    for (i = 0; i < n; i++) {
+        assert_near(x[3 * i], 0.005 + 0.01 * (double)(i % 10), 0.002);
+        assert_near(x[3 * i + 1], 0.005 + 0.01 * (double)(i / 10), 0.002);
+    }
+    free(x);
+    /* errors of reads */
+    small = (double *)malloc(10 * sizeof *small);
+    assert_int_equal(sph_world_read(w, SPH_FLUID, SPH_FIELD_POSITION, small,
+                                    10), SPH_ERROR_ARGUMENT);
+    assert_non_null(strstr(sph_world_errmsg(w), "300 needed"));
+    assert_int_equal(sph_world_read(w, 7, SPH_FIELD_POSITION, small, 10),
+                     SPH_ERROR_ARGUMENT);
+    assert_int_equal(sph_world_read(w, SPH_FLUID, 42, small, 10),
+                     SPH_ERROR_ARGUMENT);
+    assert_int_equal(sph_world_read(w, SPH_FLUID, SPH_FIELD_DENSITY, NULL,
+                                    100), SPH_ERROR_ARGUMENT);
+    free(small);
+    sph_world_destroy(w);
+}
+
+/* Boundary: a 2-layer box around 20 x 20 cells has 24^2 - 20^2 = 176
+** particles. V_b = 1/sum W: in the middle of a two-layer wall the sum is
+** alpha (W(0) + 2W(1) + W(1) + 2W(sqrt2)) / alpha = 4 + 3 + 0.402020 =
+** 7.402020, so V_b = (14 pi / 5) / 7.402020 h^2 = 1.188386 h^2; inside a
+** solid block it is h^2 / 1.000862 (the equal-mass rule, report 3.3). */
+static void test_boundary_volumes(void **state)
+{
+    static const char *extra =
+        "[obstacle]\nmin = 0.15 0.1\nmax = 0.2 0.15\n"; /* 5 x 5 solid */
+    char text[2048];
+    sph_world *w;
+    double *x, *v, h2 = 1e-4;
+    int64_t n, i, mid_wall = 0, inner = 0;
+    (void)state;
+    snprintf(text, sizeof text, "%s%s", BOX_2D, extra);
+    w = make_world(text, NULL, 0, 1);
+    n = sph_world_count(w, SPH_BOUNDARY);
+    assert_int_equal(n, 176 + 25);
+    x = read_field(w, SPH_BOUNDARY, SPH_FIELD_POSITION);
+    v = read_field(w, SPH_BOUNDARY, SPH_FIELD_VOLUME);
+    for (i = 0; i < n; i++) {
+        double px = x[3 * i], py = x[3 * i + 1];
+        if (fabs(py + 0.005) < 1e-9 && px > 0.03 && px < 0.1) {
+            assert_near(v[i] / h2, 1.188386, 1e-5);
+            mid_wall++;
+        }
+        if (fabs(px - 0.175) < 1e-9 && fabs(py - 0.125) < 1e-9) {
+            assert_near(v[i] / h2, 1.0 / 1.000862, 1e-5);
+            inner++;
+        }
+        if (px > 0 && px < 0.2 && py > 0 && py < 0.2 && px < 0.15)
+            fail_msg("boundary particle %lld inside the container",
+                     (long long)i);
+    }
+    assert_true(mid_wall >= 6);
+    assert_int_equal(inner, 1);
+    free(x);
+    free(v);
+    sph_world_destroy(w);
+}
+
+/* The initial density of a lone particle is m W(0) = rho0 h^2 20/(14 pi h^2)
+** = 0.454728 rho0; mass is N rho0 h^d and stays so. */
+static void test_stats_and_mass(void **state)
+{
+    static const char *lone =
+        "[simulation]\ndimension = 2\nspacing = 0.01\ntime_step = 1e-3\n"
+        "end_time = 1\n[fluid]\ndensity = 1000\nstiffness = 3e4\n"
+        "viscosity = 0\n[container]\nmin = 0 0\nmax = 0.2 0.5\n"
+        "[particle]\nposition = 0.1 0.4\n";
+    sph_world *w = make_world(lone, NULL, 0, 1);
+    sph_stats s;
+    int i;
+    (void)state;
+    assert_int_equal(sph_world_stats(w, &s, sizeof s), SPH_OK);
+    assert_int_equal(s.step, 0);
+    assert_near(s.time, 0.0, 0.0);
+    assert_near(s.max_density, 1000.0 * 20.0 / (14.0 * PI), 1e-9);
+    assert_near(s.avg_density_error, 20.0 / (14.0 * PI) - 1.0, 1e-12);
+    sph_world_destroy(w);
+
+    w = make_world(BOX_2D, NULL, 0, 2);
+    for (i = 0; i < 200; i++) {
+        assert_int_equal(sph_world_step(w), SPH_OK);
+        assert_int_equal(sph_world_stats(w, &s, sizeof s), SPH_OK);
+        assert_int_equal(s.n_fluid, 100);
+        assert_true(s.total_mass == 100 * 1000.0 * 0.01 * 0.01);
+    }
+    assert_int_equal(s.step, 200);
+    assert_near(s.time, 200 * 2e-4, 1e-15);
+    assert_near(s.dt, 2e-4, 0);
+    sph_world_destroy(w);
+}
+
+static uint64_t run_hash(const char *scene, int threads, int steps)
+{
+    sph_world *w = make_world(scene, NULL, 0, threads);
+    uint64_t h;
+    int i;
+    assert_int_equal(sph_world_threads(w), threads);
+    for (i = 0; i < steps; i++)
+        assert_int_equal(sph_world_step(w), SPH_OK);
+    h = state_hash(w);
+    sph_world_destroy(w);
+    return h;
+}
+
+/* Bit-identical state for 1, 2 and 3 threads (STYLE.md rule 9). The 2-D
+** case has more than one reduction block per thread. */
+static void test_determinism(void **state)
+{
+    static const char *const wide[] = {"container.max=0.6 0.3",
+                                       "fluid_block.max=0.6 0.15"};
+    char text[2048];
+    uint64_t h1, h2, h3;
+    int t;
+    (void)state;
+    snprintf(text, sizeof text, "%s", BOX_2D);
+    {
+        sph_world_def def = sph_default_world_def();
+        sph_world *w = NULL;
+        def.scene_text = text;
+        def.overrides = wide;
+        def.override_count = 2;
+        for (t = 1; t <= 3; t++) {
+            int i;
+            uint64_t h;
+            def.threads = t;
+            assert_int_equal(sph_world_create(&def, &w), SPH_OK);
+            assert_int_equal(sph_world_count(w, SPH_FLUID), 900); /* 4 blocks */
+            for (i = 0; i < 300; i++)
+                assert_int_equal(sph_world_step(w), SPH_OK);
+            h = state_hash(w);
+            sph_world_destroy(w);
+            if (t == 1)
+                h1 = h;
+            else
+                assert_true(h == h1);
+        }
+    }
+    h1 = run_hash(BOX_3D, 1, 60);
+    h2 = run_hash(BOX_3D, 2, 60);
+    h3 = run_hash(BOX_3D, 3, 60);
+    assert_true(h1 == h2);
+    assert_true(h1 == h3);
+}
+
+/* Changing the thread count between steps changes nothing either. */
+static void test_set_threads(void **state)
+{
+    sph_world *w = make_world(BOX_2D, NULL, 0, 1);
+    uint64_t h;
+    int i;
+    (void)state;
+    for (i = 0; i < 100; i++) {
+        assert_int_equal(sph_world_set_threads(w, 1 + i % 3), SPH_OK);
+        assert_int_equal(sph_world_step(w), SPH_OK);
+    }
+    assert_int_equal(sph_world_set_threads(w, -1), SPH_ERROR_ARGUMENT);
+    h = state_hash(w);
+    sph_world_destroy(w);
+    assert_true(h == run_hash(BOX_2D, 2, 100));
+}
+
+/* Two worlds in one process: stepping one does not touch the other. */
+static void test_two_worlds(void **state)
+{
+    uint64_t alone = run_hash(BOX_2D, 2, 120), together;
+    sph_world *a = make_world(BOX_2D, NULL, 0, 2);
+    sph_world *b = make_world(BOX_3D, NULL, 0, 1);
+    int i;
+    (void)state;
+    for (i = 0; i < 120; i++) {
+        assert_int_equal(sph_world_step(a), SPH_OK);
+        assert_int_equal(sph_world_step(b), SPH_OK);
+    }
+    together = state_hash(a);
+    assert_true(alone == together);
+    assert_int_equal(sph_world_dimension(b), 3);
+    sph_world_destroy(a);
+    sph_world_destroy(b);
+}
+
+/* An allocator that fails the k-th request and counts what is held. */
+typedef struct failing {
+    int fail_at, calls;
+    long long held;
+} failing;
+
+static void *failing_alloc(void *ud, void *ptr, size_t old_size,
+                           size_t new_size)
+{
+    failing *f = (failing *)ud;
+    if (new_size == 0) {
+        if (ptr)
+            f->held -= (long long)old_size;
+        free(ptr);
+        return NULL;
+    }
+    if (f->calls++ == f->fail_at)
+        return NULL;
+    f->held += (long long)new_size;
+    return malloc(new_size);
+}
+
+/* Every allocation failure during creation gives SPH_ERROR_NOMEM (or a
+** NULL handle when the handle itself fails) and leaks nothing. */
+static void test_allocation_failures(void **state)
+{
+    sph_world_def def = sph_default_world_def();
+    failing f;
+    int k;
+    (void)state;
+    def.scene_text = BOX_2D;
+    def.alloc = failing_alloc;
+    def.alloc_ud = &f;
+    for (k = 0;; k++) {
+        sph_world *w = NULL;
+        int32_t rc;
+        f.fail_at = k;
+        f.calls = 0;
+        f.held = 0;
+        rc = sph_world_create(&def, &w);
+        if (rc == SPH_OK) {
+            assert_int_equal(sph_world_step(w), SPH_OK);
+            sph_world_destroy(w);
+            assert_true(f.held == 0);
+            break;
+        }
+        assert_int_equal(rc, SPH_ERROR_NOMEM);
+        if (k == 0)
+            assert_null(w);
+        else
+            assert_non_null(strstr(sph_world_errmsg(w), "out of memory"));
+        sph_world_destroy(w);
+        assert_true(f.held == 0);
+    }
+    assert_true(k > 20); /* every array was tried */
+}
+
+/* A step far too large blows the fluid apart: the step reports it with
+** step, time and particle, and the world can still be read. */
+static void test_unstable(void **state)
+{
+    const char *big[] = {"simulation.time_step=0.05"};
+    sph_world *w = make_world(BOX_2D, big, 1, 2);
+    int32_t rc = SPH_OK;
+    int i;
+    double *x;
+    (void)state;
+    for (i = 0; i < 100 && rc == SPH_OK; i++)
+        rc = sph_world_step(w);
+    assert_int_equal(rc, SPH_ERROR_UNSTABLE);
+    assert_non_null(strstr(sph_world_errmsg(w), "unstable at step"));
+    assert_non_null(strstr(sph_world_errmsg(w), "t = "));
+    assert_non_null(strstr(sph_world_errmsg(w), "fluid particle"));
+    assert_int_equal(sph_world_step(w), SPH_ERROR_STATE);
+    x = read_field(w, SPH_FLUID, SPH_FIELD_POSITION);
+    free(x);
+    sph_world_destroy(w);
+}
+
+/* Periodic axis: a particle moving along x wraps and stays in [0, L). */
+static void test_periodic_wrap(void **state)
+{
+    static const char *chan =
+        "[simulation]\ndimension = 2\nspacing = 0.01\ntime_step = 1e-3\n"
+        "end_time = 1\ngravity = 0 0\n[fluid]\ndensity = 1000\n"
+        "stiffness = 1e4\nviscosity = 0\n"
+        "[container]\nmin = 0 0\nmax = 0.1 0.1\nperiodic = x\n"
+        "[particle]\nposition = 0.095 0.05\nvelocity = 1 0\n";
+    sph_world *w = make_world(chan, NULL, 0, 1);
+    int i;
+    (void)state;
+    /* no walls along x: 2 layers below and above, 10 columns */
+    assert_int_equal(sph_world_count(w, SPH_BOUNDARY), 40);
+    for (i = 1; i <= 250; i++) {
+        double x[3];
+        assert_int_equal(sph_world_step(w), SPH_OK);
+        assert_int_equal(sph_world_read(w, SPH_FLUID, SPH_FIELD_POSITION, x,
+                                        3), SPH_OK);
+        assert_true(x[0] >= 0 && x[0] < 0.1);
+        /* x = 0.095 + t mod 0.1 */
+        assert_near(x[0], fmod(0.095 + i * 1e-3, 0.1), 1e-12);
+    }
+    sph_world_destroy(w);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_version),
+        cmocka_unit_test(test_status_table),
+        cmocka_unit_test(test_null_handles),
+        cmocka_unit_test(test_read_creation_order),
+        cmocka_unit_test(test_boundary_volumes),
+        cmocka_unit_test(test_stats_and_mass),
+        cmocka_unit_test(test_determinism),
+        cmocka_unit_test(test_set_threads),
+        cmocka_unit_test(test_two_worlds),
+        cmocka_unit_test(test_allocation_failures),
+        cmocka_unit_test(test_unstable),
+        cmocka_unit_test(test_periodic_wrap),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
