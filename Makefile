@@ -20,8 +20,9 @@ WARN    := -std=c99 -Wall -Wextra -pedantic -Werror -Wshadow \
            -Wold-style-definition -Wredundant-decls -Wnested-externs
 OPT     ?= -O3
 CFLAGS  ?=
-# math errno is never read; without it sqrt vectorises
-BASE    := $(WARN) $(OPT) -fno-math-errno -fPIC -fvisibility=hidden \
+# math errno and FP traps are never used; without them the pair loops
+# vectorise (sqrt, and the branch-free kernel max(2-q, 0))
+BASE    := $(WARN) $(OPT) -fno-math-errno -fno-trapping-math -fPIC -fvisibility=hidden \
            -Iinclude -Icsrc
 ifeq ($(OPENMP),1)
 OMPFLAG := -fopenmp
@@ -39,6 +40,14 @@ HEADERS := include/sph.h $(wildcard csrc/*.h) $(wildcard csrc/cli/*.h)
 
 TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
+
+# ---- benchmark -----------------------------------------------------------
+
+$(BUILD)/bench: csrc/bench/bench.c $(BUILD)/libsph.a include/sph.h
+	$(CC) $(ALLFLAGS) -o $@ $< $(BUILD)/libsph.a $(LDLIBS)
+
+bench: $(BUILD)/bench
+	./$(BUILD)/bench --csv $(BUILD)/bench.csv $(BENCH_ARGS)
 
 .PHONY: all test test-c test-python asan bench validate clean cmocka venv
 

@@ -33,6 +33,20 @@ typedef double sph_real;
 /* SIMD hints are honoured by -fopenmp-simd in serial builds too. */
 #define SPH_SIMD(x) SPH_PRAGMA_(omp simd x)
 
+/* The pair loops are compiled for AVX2+FMA (x86-64-v3) and baseline x86-64
+** and the best one the processor has is chosen when the library loads
+** (GCC and clang function multiversioning, glibc ifunc). Different
+** instruction sets group the vectorised sums differently, so results are
+** bit-identical for any thread count on one machine, not across machines
+** of different instruction sets. -DSPH_NO_CLONES turns this off. */
+#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && \
+    !defined(SPH_NO_CLONES)
+#define SPH_CLONES \
+    __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define SPH_CLONES
+#endif
+
 /* Particles per reduction block. Sums are formed per block in index order,
 ** then over blocks in block order, so they do not depend on the thread
 ** count (STYLE.md rule 9). */

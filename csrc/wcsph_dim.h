@@ -70,16 +70,16 @@ static inline sph_real NAME(weighted_shape_sum)(
     return sum;
 }
 
-static void NAME(boundary_volumes)(sph_world *w)
+/* V_b of boundary particles [begin, end). */
+SPH_CLONES static void NAME(boundary_volume_block)(sph_world *w,
+                                                   int32_t begin, int32_t end)
 {
     const sph_grid *g = &w->grid;
     const sph_real *const *bx = (const sph_real *const *)w->bx;
     const sph_real inv_h = (sph_real)(1.0 / w->p.h);
     const double alpha = w->p.alpha;
-    int32_t i, nb = w->nb;
-
-    SPH_OMP(parallel for num_threads(w->threads) schedule(static))
-    for (i = 0; i < nb; i++) {
+    int32_t i;
+    for (i = begin; i < end; i++) {
         sph_segment seg[SPH_MAX_SEGMENTS];
         int32_t s, ns = sph__grid_segments(g, w->bcell_start,
                                            sph__grid_cell(g, bx, i), seg);
@@ -95,7 +95,19 @@ static void NAME(boundary_volumes)(sph_world *w)
     }
 }
 
-static void NAME(density)(sph_world *w)
+static void NAME(boundary_volumes)(sph_world *w)
+{
+    int32_t blk, nb = w->nb, nblocks = (nb + SPH_BLOCK - 1) / SPH_BLOCK;
+    SPH_OMP(parallel for num_threads(w->threads) schedule(static))
+    for (blk = 0; blk < nblocks; blk++)
+        NAME(boundary_volume_block)(w, blk * SPH_BLOCK,
+                                    (blk + 1) * SPH_BLOCK < nb
+                                        ? (blk + 1) * SPH_BLOCK
+                                        : nb);
+}
+
+/* Density of the fluid particles of block blk, with its partials. */
+SPH_CLONES static void NAME(density_block)(sph_world *w, int32_t blk)
 {
     const sph_params *p = &w->p;
     const sph_grid *g = &w->grid;
@@ -103,11 +115,8 @@ static void NAME(density)(sph_world *w)
     const sph_real *const *bx = (const sph_real *const *)w->bx;
     const sph_real inv_h = (sph_real)(1.0 / p->h);
     const double cf = p->mass * p->alpha, cb = p->rho0 * p->alpha;
-    const int32_t n = w->n, nblocks = w->nblocks;
-    int32_t blk;
-
-    SPH_OMP(parallel for num_threads(w->threads) schedule(static))
-    for (blk = 0; blk < nblocks; blk++) {
+    const int32_t n = w->n;
+    {
         sph_segment fs[SPH_MAX_SEGMENTS], bs[SPH_MAX_SEGMENTS];
         int32_t nfs = 0, nbs = 0, cell = -1, i;
         int32_t end = (blk + 1) * SPH_BLOCK < n ? (blk + 1) * SPH_BLOCK : n;
@@ -150,7 +159,16 @@ static void NAME(density)(sph_world *w)
     }
 }
 
-static void NAME(forces)(sph_world *w)
+static void NAME(density)(sph_world *w)
+{
+    int32_t blk, nblocks = w->nblocks;
+    SPH_OMP(parallel for num_threads(w->threads) schedule(static))
+    for (blk = 0; blk < nblocks; blk++)
+        NAME(density_block)(w, blk);
+}
+
+/* Accelerations of the fluid particles of block blk, with its partials. */
+SPH_CLONES static void NAME(force_block)(sph_world *w, int32_t blk)
 {
     const sph_params *p = &w->p;
     const sph_grid *g = &w->grid;
@@ -169,11 +187,8 @@ static void NAME(forces)(sph_world *w)
     const sph_real visc_b = (sph_real)(2.0 * (DIM + 2) * p->nu_b);
     const sph_real eps = (sph_real)(0.01 * p->h * p->h);
     const double grad = p->alpha / (p->h * p->h);
-    const int32_t n = w->n, nblocks = w->nblocks;
-    int32_t blk;
-
-    SPH_OMP(parallel for num_threads(w->threads) schedule(static))
-    for (blk = 0; blk < nblocks; blk++) {
+    const int32_t n = w->n;
+    {
         sph_segment fs[SPH_MAX_SEGMENTS], bs[SPH_MAX_SEGMENTS];
         int32_t nfs = 0, nbs = 0, cell = -1, i;
         int32_t end = (blk + 1) * SPH_BLOCK < n ? (blk + 1) * SPH_BLOCK : n;
@@ -294,6 +309,14 @@ static void NAME(forces)(sph_world *w)
         part[RED_WALL_Y] = p->mass * wall[1];
         part[RED_WALL_Z] = p->mass * wall[2];
     }
+}
+
+static void NAME(forces)(sph_world *w)
+{
+    int32_t blk, nblocks = w->nblocks;
+    SPH_OMP(parallel for num_threads(w->threads) schedule(static))
+    for (blk = 0; blk < nblocks; blk++)
+        NAME(force_block)(w, blk);
 }
 
 #undef DIST2

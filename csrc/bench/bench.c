@@ -1,0 +1,260 @@
+/*
+** bench.c - the benchmark: 2-D dam breaks of about 1e4, 1e5, 1e6 and 4e6
+** fluid particles and 3-D ones of 1e5 and 1e6, each run for a fixed number
+** of steps after a warm-up on 1 thread and on all cores. Prints one row per
+** case and thread count and writes the rows as CSV. Uses sph.h only; peak
+** memory comes from a counting allocator handed to the world.
+**
+**     build/bench [--threads 1,2,...] [--cases NAME,...] [--csv PATH]
+**                 [--scale F] [--repeat R]
+**
+** The machine this runs on may be shared and noisy: each case runs R
+** batches of its timed steps and reports the median batch. Memory is the
+** allocator's peak over the fluid particles (boundary included in the
+** bytes, not in the count).
+*/
+#define _POSIX_C_SOURCE 200809L
+
+#include "sph.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+typedef struct bench_case {
+    const char *name;
+    int dim;
+    int cells;      /* column width a in particles */
+    int warmup;     /* steps before timing */
+    int steps;      /* timed steps */
+} bench_case;
+
+/* Column a wide, 2a high (and a deep in 3-D): 2 a^2 or 2 a^3 particles.
+** Fewer steps for the big cases keep the whole run under 10 minutes on 2
+** cores. */
+static const bench_case CASES[] = {
+    {"2d-1e4", 2, 71, 20, 100},  {"2d-1e5", 2, 224, 10, 20},
+    {"2d-1e6", 2, 707, 3, 4},    {"2d-4e6", 2, 1414, 2, 2},
+    {"3d-1e5", 3, 37, 5, 10},    {"3d-1e6", 3, 79, 2, 2},
+};
+#define CASE_COUNT ((int)(sizeof CASES / sizeof CASES[0]))
+
+/* Counting allocator: the peak of bytes held is the world's memory. */
+typedef struct counter {
+    long long held, peak;
+} counter;
+
+static void *count_alloc(void *ud, void *ptr, size_t old_size,
+                         size_t new_size)
+{
+    counter *c = (counter *)ud;
+    if (new_size == 0) {
+        if (ptr)
+            c->held -= (long long)old_size;
+        free(ptr);
+        return NULL;
+    }
+    ptr = malloc(new_size);
+    if (ptr) {
+        c->held += (long long)new_size;
+        if (c->held > c->peak)
+            c->peak = c->held;
+    }
+    return ptr;
+}
+
+static double wall_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* The dam break of scenes/dam_break_2d.ini at a = 1 m (any a gives the
+** same steps), in a tank 4a x 3a (x a in 3-D). */
+static void scene_text(const bench_case *c, char *buf, size_t size)
+{
+    double h = 1.0 / c->cells;
+    if (c->dim == 2)
+        snprintf(buf, size,
+                 "[simulation]\ndimension = 2\nspacing = %.17g\n"
+                 "time_step = 1e-4\nadaptive = true\nend_time = 1\n"
+                 "[fluid]\ndensity = 1000\nstiffness = 1.2e7\n"
+                 "viscosity = 3e-4\nboundary_viscosity = 0\n"
+                 "[container]\nmin = 0 0\nmax = 4 3\n"
+                 "[fluid_block]\nmin = 0 0\nmax = 1 2\n", h);
+    else
+        snprintf(buf, size,
+                 "[simulation]\ndimension = 3\nspacing = %.17g\n"
+                 "time_step = 1e-4\nadaptive = true\nend_time = 1\n"
+                 "[fluid]\ndensity = 1000\nstiffness = 1.2e7\n"
+                 "viscosity = 3e-4\nboundary_viscosity = 0\n"
+                 "[container]\nmin = 0 0 0\nmax = 4 3 1\n"
+                 "[fluid_block]\nmin = 0 0 0\nmax = 1 2 1\n", h);
+}
+
+typedef struct row {
+    const char *name;
+    int threads;
+    long long particles, steps;
+    double pps;  /* particle-steps per second */
+    double ns[4]; /* neighbour, density, forces, integration per p-step */
+    double bytes_per_particle;
+} row;
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+#define MAX_REPEAT 15
+
+static int run_case(const bench_case *c, int threads, double scale,
+                    int repeat, row *r)
+{
+    char text[1024];
+    sph_world_def def = sph_default_world_def();
+    sph_world *w = NULL;
+    sph_timings t0, t1;
+    counter mem = {0, 0};
+    double wall[MAX_REPEAT], phase[4][MAX_REPEAT], ps;
+    int i, k, b, steps = (int)ceil(c->steps * scale), rc;
+
+    scene_text(c, text, sizeof text);
+    def.scene_text = text;
+    def.scene_path = c->name;
+    def.threads = threads;
+    def.alloc = count_alloc;
+    def.alloc_ud = &mem;
+    rc = sph_world_create(&def, &w);
+    if (rc != SPH_OK) {
+        fprintf(stderr, "bench: %s: %s\n", c->name, sph_world_errmsg(w));
+        sph_world_destroy(w);
+        return 0;
+    }
+    for (i = 0; i < c->warmup; i++)
+        if (sph_world_step(w) != SPH_OK)
+            break;
+    r->particles = sph_world_count(w, SPH_FLUID);
+    ps = (double)r->particles * steps;
+    for (b = 0; b < repeat; b++) {
+        double start;
+        sph_world_timings(w, &t0, sizeof t0);
+        start = wall_s();
+        for (i = 0; i < steps; i++)
+            if ((rc = sph_world_step(w)) != SPH_OK) {
+                fprintf(stderr, "bench: %s: %s\n", c->name,
+                        sph_world_errmsg(w));
+                sph_world_destroy(w);
+                return 0;
+            }
+        wall[b] = wall_s() - start;
+        sph_world_timings(w, &t1, sizeof t1);
+        phase[0][b] = t1.neighbor_s - t0.neighbor_s;
+        phase[1][b] = t1.density_s - t0.density_s;
+        phase[2][b] = t1.force_s - t0.force_s;
+        phase[3][b] = t1.integrate_s - t0.integrate_s;
+    }
+    qsort(wall, (size_t)repeat, sizeof wall[0], cmp_double);
+    r->name = c->name;
+    r->threads = sph_world_threads(w);
+    r->steps = steps;
+    r->pps = ps / wall[repeat / 2];
+    for (k = 0; k < 4; k++) {
+        qsort(phase[k], (size_t)repeat, sizeof(double), cmp_double);
+        r->ns[k] = 1e9 * phase[k][repeat / 2] / ps;
+    }
+    r->bytes_per_particle = (double)mem.peak / (double)r->particles;
+    sph_world_destroy(w);
+    return 1;
+}
+
+static int listed(const char *list, const char *name)
+{
+    const char *p = list;
+    size_t n = strlen(name);
+    if (!list)
+        return 1;
+    while ((p = strstr(p, name)) != NULL) {
+        if ((p == list || p[-1] == ',') && (p[n] == ',' || p[n] == '\0'))
+            return 1;
+        p += n;
+    }
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    const char *csv_path = "build/bench.csv", *cases = NULL;
+    int threads[16], nthreads = 0, i, k, repeat = 3;
+    double scale = 1.0;
+    FILE *csv;
+    long cores = sysconf(_SC_NPROCESSORS_ONLN);
+
+    for (i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--csv") == 0 && i + 1 < argc) {
+            csv_path = argv[++i];
+        } else if (strcmp(argv[i], "--cases") == 0 && i + 1 < argc) {
+            cases = argv[++i];
+        } else if (strcmp(argv[i], "--scale") == 0 && i + 1 < argc) {
+            scale = atof(argv[++i]);
+        } else if (strcmp(argv[i], "--repeat") == 0 && i + 1 < argc) {
+            repeat = atoi(argv[++i]);
+            repeat = repeat < 1 ? 1 : repeat > MAX_REPEAT ? MAX_REPEAT
+                                                          : repeat;
+        } else if (strcmp(argv[i], "--threads") == 0 && i + 1 < argc) {
+            char *s = argv[++i], *end;
+            while (*s && nthreads < 16) {
+                threads[nthreads++] = (int)strtol(s, &end, 10);
+                s = *end == ',' ? end + 1 : end;
+                if (end == s && *s)
+                    break;
+            }
+        } else {
+            fprintf(stderr,
+                    "usage: bench [--threads 1,2] [--cases 2d-1e4,...] "
+                    "[--csv PATH] [--scale F] [--repeat R]\n");
+            return 2;
+        }
+    }
+    if (nthreads == 0) {
+        threads[nthreads++] = 1;
+        if (cores > 1)
+            threads[nthreads++] = (int)cores;
+    }
+    csv = fopen(csv_path, "w");
+    if (!csv) {
+        perror(csv_path);
+        return 1;
+    }
+    fprintf(csv, "case,threads,particles,steps,particle_steps_per_s,"
+                 "neighbor_ns,density_ns,force_ns,integrate_ns,"
+                 "bytes_per_particle\n");
+    printf("libsph %s bench, %ld cores, median of %d batches; ns per "
+           "particle-step by phase; peak bytes per fluid particle\n",
+           sph_version_string(), cores, repeat);
+    printf("%-7s %3s %9s %5s %12s %9s %9s %9s %9s %7s\n", "case", "thr",
+           "particles", "steps", "p-steps/s", "nbr ns", "dens ns", "force ns",
+           "integ ns", "B/part");
+    for (k = 0; k < CASE_COUNT; k++) {
+        if (!listed(cases, CASES[k].name))
+            continue;
+        for (i = 0; i < nthreads; i++) {
+            row r;
+            if (!run_case(&CASES[k], threads[i], scale, repeat, &r))
+                return 1;
+            printf("%-7s %3d %9lld %5lld %12.4g %9.1f %9.1f %9.1f %9.1f "
+                   "%7.1f\n", r.name, r.threads, r.particles, r.steps, r.pps,
+                   r.ns[0], r.ns[1], r.ns[2], r.ns[3], r.bytes_per_particle);
+            fflush(stdout);
+            fprintf(csv, "%s,%d,%lld,%lld,%.6g,%.2f,%.2f,%.2f,%.2f,%.1f\n",
+                    r.name, r.threads, r.particles, r.steps, r.pps, r.ns[0],
+                    r.ns[1], r.ns[2], r.ns[3], r.bytes_per_particle);
+        }
+    }
+    return fclose(csv) == 0 ? 0 : 1;
+}
