@@ -186,7 +186,9 @@ SPH_CLONES static void NAME(force_block)(sph_world *w, int32_t blk)
     const sph_real visc = (sph_real)(2.0 * (DIM + 2) * p->nu);
     const sph_real visc_b = (sph_real)(2.0 * (DIM + 2) * p->nu_b);
     const sph_real eps = (sph_real)(0.01 * p->h * p->h);
-    const double grad = p->alpha / (p->h * p->h);
+    const sph_real four_h2 = (sph_real)(4.0 * p->h * p->h);
+    /* grad W = (alpha/h) (dW/dq) x_ij / r; the loops sum (dW/dq) x_ij / r */
+    const double grad = p->alpha / p->h;
     const int32_t n = w->n;
     {
         sph_segment fs[SPH_MAX_SEGMENTS], bs[SPH_MAX_SEGMENTS];
@@ -226,23 +228,29 @@ SPH_CLONES static void NAME(force_block)(sph_world *w, int32_t blk)
 #if DIM == 3
                     sph_real dz = pz - x2[j];
 #endif
-                    sph_real r2 = DIST2(dx, dy, dz);
-                    sph_real q = RSQRT(r2) * inv_h;
-                    sph_real t1 = 2 - q, t2 = 1 - q, f, dv;
+                    sph_real r2 = DIST2(dx, dy, dz), r, q, t1, t2, f, dv;
+                    /* r = 0 only for j = i (or coincident particles), where
+                       x_ij = 0 zeroes every term: move it past the support
+                       so that the division below stays finite */
+                    r2 = r2 > 0 ? r2 : four_h2;
+                    r = RSQRT(r2);
+                    q = r * inv_h;
+                    t1 = 2 - q;
+                    t2 = 1 - q;
                     t1 = t1 > 0 ? t1 : 0;
                     t2 = t2 > 0 ? t2 : 0;
-                    /* (dW/dq)/q; 0 at q = 0, where dW/dq = 0 too */
-                    f = (-3 * t1 * t1 + 12 * t2 * t2) / (q > 0 ? q : 1);
 #if DIM == 3
                     dv = (vx - v0[j]) * dx + (vy - v1[j]) * dy +
                          (vz - v2[j]) * dz;
 #else
                     dv = (vx - v0[j]) * dx + (vy - v1[j]) * dy;
 #endif
-                    /* pressure (2.7): -m (p_i/rho_i^2 + p_j/rho_j^2);
-                       viscosity (2.8) */
-                    f *= -mass * (pti + pterm[j]) +
-                         visc * vol[j] * dv / (r2 + eps);
+                    /* pressure (2.7), -m (p_i/rho_i^2 + p_j/rho_j^2), and
+                       viscosity (2.8), times grad W = (alpha/h) (dW/dq) x/r:
+                       1/r and 1/(r^2 + 0.01h^2) from one division */
+                    f = (-3 * t1 * t1 + 12 * t2 * t2) / (r * (r2 + eps));
+                    f *= -mass * (pti + pterm[j]) * (r2 + eps) +
+                         visc * vol[j] * dv;
                     fx += f * dx;
                     fy += f * dy;
 #if DIM == 3
@@ -270,18 +278,21 @@ SPH_CLONES static void NAME(force_block)(sph_world *w, int32_t blk)
 #if DIM == 3
                     sph_real dz = pz - x2[j];
 #endif
-                    sph_real r2 = DIST2(dx, dy, dz);
-                    sph_real q = RSQRT(r2) * inv_h;
-                    sph_real t1 = 2 - q, t2 = 1 - q, f, dv;
+                    sph_real r2 = DIST2(dx, dy, dz), r, q, t1, t2, f, dv;
+                    r2 = r2 > 0 ? r2 : four_h2;
+                    r = RSQRT(r2);
+                    q = r * inv_h;
+                    t1 = 2 - q;
+                    t2 = 1 - q;
                     t1 = t1 > 0 ? t1 : 0;
                     t2 = t2 > 0 ? t2 : 0;
-                    f = (-3 * t1 * t1 + 12 * t2 * t2) / (q > 0 ? q : 1);
 #if DIM == 3
                     dv = vx * dx + vy * dy + vz * dz;
 #else
                     dv = vx * dx + vy * dy;
 #endif
-                    f *= bvol[j] * (pb + visc_b * dv / (r2 + eps));
+                    f = (-3 * t1 * t1 + 12 * t2 * t2) / (r * (r2 + eps));
+                    f *= bvol[j] * (pb * (r2 + eps) + visc_b * dv);
                     gx += f * dx;
                     gy += f * dy;
 #if DIM == 3

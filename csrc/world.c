@@ -144,7 +144,7 @@ static void derive_params(sph_world *w)
 /* Bytes a world needs per fluid and per boundary particle. */
 static double fluid_bytes(int32_t dim)
 {
-    return (5.0 * dim + 3.0) * sizeof(sph_real) + 4.0 * sizeof(int32_t) +
+    return (3.0 * dim + 4.0) * sizeof(sph_real) + 4.0 * sizeof(int32_t) +
            (double)RED_COUNT * sizeof(double) / SPH_BLOCK;
 }
 
@@ -226,8 +226,8 @@ static int allocate(sph_world *w, int64_t nf, int64_t nb)
     w->nb = (int32_t)nb;
     w->nblocks = (int32_t)((nf + SPH_BLOCK - 1) / SPH_BLOCK);
     ok = alloc_reals(w, w->x, dim, nf) && alloc_reals(w, w->v, dim, nf) &&
-         alloc_reals(w, w->a, dim, nf) && alloc_reals(w, w->x_next, dim, nf) &&
-         alloc_reals(w, w->v_next, dim, nf) && alloc_reals(w, &w->rho, 1, nf) &&
+         alloc_reals(w, w->a, dim, nf) && alloc_reals(w, &w->scratch, 1, nf) &&
+         alloc_reals(w, &w->rho, 1, nf) &&
          alloc_reals(w, &w->pterm, 1, nf) && alloc_reals(w, &w->vol, 1, nf) &&
          alloc_reals(w, w->bx, dim, nb) && alloc_reals(w, &w->bvol, 1, nb);
     if (!ok)
@@ -246,38 +246,38 @@ static int allocate(sph_world *w, int64_t nf, int64_t nb)
            w->bcell_start && w->bid && w->partial;
 }
 
+/* Gathers array a into the order of w->order through the scratch array,
+** which takes the old array's place: one spare array serves all fields. */
+static void gather(sph_world *w, sph_real **a)
+{
+    const int32_t n = w->n, *order = w->order;
+    sph_real *src = *a, *dst = w->scratch;
+    int32_t i;
+    SPH_OMP(parallel for num_threads(w->threads) schedule(static))
+    for (i = 0; i < n; i++)
+        dst[i] = src[order[i]];
+    *a = dst;
+    w->scratch = src;
+}
+
 /* Bins the fluid by cell and reorders its state to match (step 4). */
 static void bin_fluid(sph_world *w)
 {
-    const int32_t n = w->n, dim = w->p.dim;
-    const int32_t *order = w->order;
-    int32_t i, a;
+    const int32_t n = w->n, *order = w->order;
+    int32_t i, a, *t;
     sph__grid_keys(&w->grid, n, (const sph_real *const *)w->x, w->key,
                    w->threads);
     sph__grid_sort(&w->grid, n, w->key, w->cell_start, w->order);
-    SPH_OMP(parallel for num_threads(w->threads) schedule(static)
-            private(a))
-    for (i = 0; i < n; i++) {
-        int32_t from = order[i];
-        for (a = 0; a < dim; a++) {
-            w->x_next[a][i] = w->x[a][from];
-            w->v_next[a][i] = w->v[a][from];
-        }
-        w->id_next[i] = w->id[from];
+    for (a = 0; a < w->p.dim; a++) {
+        gather(w, &w->x[a]);
+        gather(w, &w->v[a]);
     }
-    for (a = 0; a < dim; a++) {
-        sph_real *t = w->x[a];
-        w->x[a] = w->x_next[a];
-        w->x_next[a] = t;
-        t = w->v[a];
-        w->v[a] = w->v_next[a];
-        w->v_next[a] = t;
-    }
-    {
-        int32_t *t = w->id;
-        w->id = w->id_next;
-        w->id_next = t;
-    }
+    SPH_OMP(parallel for num_threads(w->threads) schedule(static))
+    for (i = 0; i < n; i++)
+        w->id_next[i] = w->id[order[i]];
+    t = w->id;
+    w->id = w->id_next;
+    w->id_next = t;
 }
 
 /* Bins the boundary once and computes its volumes. */
@@ -408,10 +408,9 @@ void sph_world_destroy(sph_world *w)
         sph__free(&alloc, w->x[a]);
         sph__free(&alloc, w->v[a]);
         sph__free(&alloc, w->a[a]);
-        sph__free(&alloc, w->x_next[a]);
-        sph__free(&alloc, w->v_next[a]);
         sph__free(&alloc, w->bx[a]);
     }
+    sph__free(&alloc, w->scratch);
     sph__free(&alloc, w->rho);
     sph__free(&alloc, w->pterm);
     sph__free(&alloc, w->vol);

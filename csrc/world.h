@@ -64,7 +64,7 @@ struct sph_world {
     /* fluid, reordered by cell every step */
     int32_t n;
     sph_real *x[3], *v[3], *a[3];
-    sph_real *x_next[3], *v_next[3]; /* reorder targets, swapped in */
+    sph_real *scratch;    /* spare array for reordering, swapped in */
     sph_real *rho;    /* density */
     sph_real *pterm;  /* p / rho^2, the per-particle factor of (2.7) */
     sph_real *vol;    /* m / rho, the per-particle factor of (2.8) */

@@ -4,6 +4,7 @@
 ** worlds in one process, allocation failures, instability reports.
 */
 #include "test_util.h"
+#include "kernel.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -377,6 +378,60 @@ static void test_periodic_wrap(void **state)
     sph_world_destroy(w);
 }
 
+/* After steps have reordered the particles many times, every density
+** still equals the brute-force sum over all pairs, (2.9) with boundary
+** mass rho0 V_b: the grid and the reorder lose or double no neighbour. */
+static void brute_force_density(const char *scene, const char *const *sets,
+                                int nsets, int steps)
+{
+    sph_world *w = make_world(scene, sets, nsets, 2);
+    int64_t nf, nb, i, j;
+    int dim, a, k;
+    double h, rho0, *x, *bx, *bv, *rho, worst = 0;
+    (void)k;
+    for (k = 0; k < steps; k++)
+        assert_int_equal(sph_world_step(w), SPH_OK);
+    dim = sph_world_dimension(w);
+    sph_world_get_number(w, "simulation.spacing", &h);
+    sph_world_get_number(w, "fluid.density", &rho0);
+    nf = sph_world_count(w, SPH_FLUID);
+    nb = sph_world_count(w, SPH_BOUNDARY);
+    x = read_field(w, SPH_FLUID, SPH_FIELD_POSITION);
+    bx = read_field(w, SPH_BOUNDARY, SPH_FIELD_POSITION);
+    bv = read_field(w, SPH_BOUNDARY, SPH_FIELD_VOLUME);
+    rho = read_field(w, SPH_FLUID, SPH_FIELD_DENSITY);
+    for (i = 0; i < nf; i++) {
+        double sum = 0, m = rho0 * pow(h, dim);
+        for (j = 0; j < nf + nb; j++) {
+            const double *y = j < nf ? x + 3 * j : bx + 3 * (j - nf);
+            double r2 = 0;
+            for (a = 0; a < dim; a++)
+                r2 += (x[3 * i + a] - y[a]) * (x[3 * i + a] - y[a]);
+            if (r2 < 4 * h * h)
+                sum += (j < nf ? m : rho0 * bv[j - nf]) *
+                       sph_kernel_w(dim, h, sqrt(r2));
+        }
+        worst = fmax(worst, fabs(rho[i] - sum) / sum);
+    }
+    print_message("%dD: largest relative density difference %.3g over "
+                  "%lld particles\n", dim, worst, (long long)nf);
+    assert_true(worst < 1e-12);
+    free(x);
+    free(bx);
+    free(bv);
+    free(rho);
+    sph_world_destroy(w);
+}
+
+static void test_reorder_keeps_neighbours(void **state)
+{
+    const char *sets[] = {"fluid_block.velocity=1 0.5"};
+    const char *sets3[] = {"fluid_block.velocity=0.5 0 -0.5"};
+    (void)state;
+    brute_force_density(BOX_2D, sets, 1, 150);
+    brute_force_density(BOX_3D, sets3, 1, 60);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -392,6 +447,7 @@ int main(void)
         cmocka_unit_test(test_allocation_failures),
         cmocka_unit_test(test_unstable),
         cmocka_unit_test(test_periodic_wrap),
+        cmocka_unit_test(test_reorder_keeps_neighbours),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
