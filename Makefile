@@ -49,7 +49,7 @@ $(BUILD)/bench: csrc/bench/bench.c $(BUILD)/libsph.a include/sph.h
 bench: $(BUILD)/bench
 	./$(BUILD)/bench --csv $(BUILD)/bench.csv $(BENCH_ARGS)
 
-.PHONY: all test test-c test-python asan bench validate clean cmocka venv
+.PHONY: scene-docs all test test-c test-python asan bench validate clean cmocka venv
 
 all: $(SPH_BIN) $(BUILD)/libsph.a $(BUILD)/libsph.so
 
@@ -106,6 +106,13 @@ asan: cmocka
 	    $(TEST_SRC:tests/%.c=build/asan/tests/%)
 	@set -e; for t in $(TEST_SRC:tests/%.c=build/asan/tests/%); do \
 	    echo "== $$t (asan)"; SPH_CLI=./build/asan/sph ./$$t; done
+
+# Regenerates the key table in scenes/README.md from ./sph --keys.
+scene-docs: $(SPH_BIN)
+	@awk -v keys="$$(./$(SPH_BIN) --keys)" \
+	    '/<!-- keys: generated/ {print; print keys; skip=1; next} \
+	     /<!-- keys:end -->/ {skip=0} !skip' scenes/README.md > scenes/README.md.tmp
+	@mv scenes/README.md.tmp scenes/README.md
 
 clean:
 	rm -rf $(BUILD) sph

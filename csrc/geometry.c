@@ -22,6 +22,7 @@ static int64_t cells_along(double lo, double hi, double h)
 typedef struct sink {
     sph_real *const *x;
     sph_real *const *v;
+    const sph_boundary_out *b;
     int32_t dim;
     int64_t n;
 } sink;
@@ -35,6 +36,24 @@ static void emit(sink *k, const double *p, const double *vel)
             if (k->v)
                 k->v[a][k->n] = (sph_real)(vel ? vel[a] : 0.0);
         }
+    k->n++;
+}
+
+/* A boundary particle at p behind the face x_axis = face whose fluid side
+** lies towards sign (+1: larger x_axis). */
+static void emit_boundary(sink *k, const double *p, int32_t axis, int sign,
+                          double face)
+{
+    const sph_boundary_out *b = k->b;
+    int32_t a;
+    if (b) {
+        for (a = 0; a < k->dim; a++) {
+            b->x[a][k->n] = (sph_real)p[a];
+            b->n[a][k->n] = (sph_real)(a == axis ? sign : 0);
+        }
+        b->c[k->n] = (sph_real)(sign * face);
+        b->depth[k->n] = (sph_real)(sign * (face - p[axis]));
+    }
     k->n++;
 }
 
@@ -56,9 +75,29 @@ static int inside_obstacle(const sph_scene *s, const double *p)
     return 0;
 }
 
-/* Fills a box with lattice points; fluid skips points inside obstacles. */
+/* The nearest face of box b to the point p inside it. */
+static void nearest_face(const sph_scene *s, const sph_scene_box *b,
+                         const double *p, int32_t *axis, int *sign,
+                         double *face)
+{
+    double best = HUGE_VAL;
+    int32_t a;
+    for (a = 0; a < s->dimension; a++) {
+        if (p[a] - b->min[a] < best) {
+            best = p[a] - b->min[a];
+            *axis = a, *sign = -1, *face = b->min[a];
+        }
+        if (b->max[a] - p[a] < best) {
+            best = b->max[a] - p[a];
+            *axis = a, *sign = 1, *face = b->max[a];
+        }
+    }
+}
+
+/* Fills a box with lattice points. Fluid (solid = 0) skips points inside
+** obstacles; solid boxes emit boundary particles facing out of the box. */
 static void fill_box(const sph_scene *s, const sph_scene_box *b,
-                     const double *vel, int skip_obstacles, sink *k)
+                     const double *vel, int solid, sink *k)
 {
     int64_t n[3] = {1, 1, 1}, i[3];
     double p[3] = {0, 0, 0}, h = s->spacing;
@@ -70,9 +109,15 @@ static void fill_box(const sph_scene *s, const sph_scene_box *b,
             for (i[0] = 0; i[0] < n[0]; i[0]++) {
                 for (a = 0; a < s->dimension; a++)
                     p[a] = b->min[a] + ((double)i[a] + 0.5) * h;
-                if (skip_obstacles && inside_obstacle(s, p))
-                    continue;
-                emit(k, p, vel);
+                if (solid) {
+                    int32_t axis = 0;
+                    int sign = 1;
+                    double face = 0;
+                    nearest_face(s, b, p, &axis, &sign, &face);
+                    emit_boundary(k, p, axis, sign, face);
+                } else if (!inside_obstacle(s, p)) {
+                    emit(k, p, vel);
+                }
             }
 }
 
@@ -99,7 +144,7 @@ static void fill_walls(const sph_scene *s, sink *k)
         inner[a] = inside_along(s, a);
         n[a] = inner[a] + (s->periodic[a] ? 0 : 2 * s->layers);
     }
-    if (!k->x) { /* counting: outer lattice minus inside */
+    if (!k->b) { /* counting: outer lattice minus inside */
         int64_t outer = 1, in = 1;
         for (a = 0; a < dim; a++)
             outer *= n[a], in *= inner[a];
@@ -109,23 +154,28 @@ static void fill_walls(const sph_scene *s, sink *k)
     for (i[2] = 0; i[2] < n[2]; i[2]++)
         for (i[1] = 0; i[1] < n[1]; i[1]++)
             for (i[0] = 0; i[0] < n[0]; i[0]++) {
-                int wall = 0;
+                /* the face: the axis along which p lies farthest out */
+                double out = 0, face = 0;
+                int32_t axis = -1;
+                int sign = 1;
                 for (a = 0; a < dim; a++) {
                     int64_t j = i[a];
                     int32_t layers = s->periodic[a] ? 0 : s->layers;
                     double lo = s->container_min[a], hi = s->container_max[a];
                     if (j < layers) {
                         p[a] = lo - (double)(layers - j - 0.5) * h;
-                        wall = 1;
+                        if (lo - p[a] > out)
+                            out = lo - p[a], axis = a, sign = 1, face = lo;
                     } else if (j < layers + inner[a]) {
                         p[a] = lo + ((double)(j - layers) + 0.5) * h;
                     } else {
                         p[a] = hi + ((double)(j - layers - inner[a]) + 0.5) * h;
-                        wall = 1;
+                        if (p[a] - hi > out)
+                            out = p[a] - hi, axis = a, sign = -1, face = hi;
                     }
                 }
-                if (wall)
-                    emit(k, p, NULL);
+                if (axis >= 0)
+                    emit_boundary(k, p, axis, sign, face);
             }
 }
 
@@ -133,7 +183,7 @@ static void fill_fluid(const sph_scene *s, sink *k)
 {
     int32_t i;
     for (i = 0; i < s->block_count; i++)
-        fill_box(s, &s->blocks[i], s->blocks[i].velocity, 1, k);
+        fill_box(s, &s->blocks[i], s->blocks[i].velocity, 0, k);
     for (i = 0; i < s->particle_count; i++)
         emit(k, s->particles[i].position, s->particles[i].velocity);
 }
@@ -143,7 +193,7 @@ static void fill_boundary(const sph_scene *s, sink *k)
     int32_t i;
     fill_walls(s, k);
     for (i = 0; i < s->obstacle_count; i++)
-        fill_box(s, &s->obstacles[i], NULL, 0, k);
+        fill_box(s, &s->obstacles[i], NULL, 1, k);
 }
 
 void sph__geometry_bound(const sph_scene *s, double *n_fluid,
@@ -180,7 +230,7 @@ void sph__geometry_bound(const sph_scene *s, double *n_fluid,
 void sph__geometry_count(const sph_scene *s, int64_t *n_fluid,
                          int64_t *n_boundary)
 {
-    sink k = {NULL, NULL, 0, 0};
+    sink k = {NULL, NULL, NULL, 0, 0};
     k.dim = s->dimension;
     fill_fluid(s, &k);
     *n_fluid = k.n;
@@ -190,16 +240,16 @@ void sph__geometry_count(const sph_scene *s, int64_t *n_fluid,
 }
 
 void sph__geometry_fill(const sph_scene *s, sph_real *const x[3],
-                        sph_real *const v[3], sph_real *const bx[3])
+                        sph_real *const v[3], const sph_boundary_out *b)
 {
-    sink k;
+    sink k = {NULL, NULL, NULL, 0, 0};
     k.dim = s->dimension;
     k.x = x;
     k.v = v;
-    k.n = 0;
     fill_fluid(s, &k);
-    k.x = bx;
+    k.x = NULL;
     k.v = NULL;
+    k.b = b;
     k.n = 0;
     fill_boundary(s, &k);
 }

@@ -15,11 +15,22 @@ SPH_INTERNAL void sph__geometry_bound(const sph_scene *s, double *n_fluid,
 /* Exact counts (call only when the bounds are reasonable). */
 SPH_INTERNAL void sph__geometry_count(const sph_scene *s, int64_t *n_fluid,
                                       int64_t *n_boundary);
-/* Writes positions and velocities of the fluid, and positions of the
-** boundary particles, into arrays sized by sph__geometry_count. */
+/* Where boundary particles go: positions and the face of the wall each
+** belongs to, the plane n.x = c with the unit normal n pointing into the
+** fluid, and the particle's depth c - n.x_b behind it (for no-slip walls
+** after Morris et al. 1997). */
+typedef struct sph_boundary_out {
+    sph_real *x[3];
+    sph_real *n[3];
+    sph_real *c;
+    sph_real *depth;
+} sph_boundary_out;
+
+/* Writes positions and velocities of the fluid, and the boundary
+** particles, into arrays sized by sph__geometry_count. */
 SPH_INTERNAL void sph__geometry_fill(const sph_scene *s, sph_real *const x[3],
                                      sph_real *const v[3],
-                                     sph_real *const bx[3]);
+                                     const sph_boundary_out *b);
 /* The box a fluid particle must stay in: the container with its walls;
 ** on periodic axes the container itself. */
 SPH_INTERNAL void sph__geometry_outer_box(const sph_scene *s, double lo[3],

@@ -8,22 +8,25 @@
 double sph__time_step(const sph_world *w)
 {
     const sph_params *p = &w->p;
-    double dt = p->dt, nu = p->nu > p->nu_b ? p->nu : p->nu_b;
+    /* no-slip walls act like up to 1.5 nu_b (Morris et al. 1997, beta) */
+    double nu_f = p->nu * p->visc_scale, nu_w = 1.5 * p->nu_b * p->visc_scale;
+    double dt = p->dt, nu = nu_f > nu_w ? nu_f : nu_w, h = p->dx;
     double vmax = sqrt(w->v2_max), amax = sqrt(w->a2_max);
     if (!p->adaptive)
         return dt;
     /* CFL: information may cross at most lambda h per step, at the flow
        speed and at the speed of sound; the force term bounds the step by
        lambda sqrt(h / a_max) (Koschier et al. 2022, sec. 3.2, eq. 13-14);
-       viscous diffusion by 0.125 h^2 / nu (Morris et al. 1997, eq. 20). */
-    if (vmax > 0 && p->cfl * p->h / vmax < dt)
-        dt = p->cfl * p->h / vmax;
-    if (p->sound > 0 && p->cfl * p->h / p->sound < dt)
-        dt = p->cfl * p->h / p->sound;
-    if (amax > 0 && p->cfl * sqrt(p->h / amax) < dt)
-        dt = p->cfl * sqrt(p->h / amax);
-    if (nu > 0 && 0.125 * p->h * p->h / nu < dt)
-        dt = 0.125 * p->h * p->h / nu;
+       viscous diffusion by 0.125 h^2 / nu (Morris et al. 1997, eq. 20);
+       h is the particle spacing here, the smaller length. */
+    if (vmax > 0 && p->cfl * h / vmax < dt)
+        dt = p->cfl * h / vmax;
+    if (p->sound > 0 && p->cfl * h / p->sound < dt)
+        dt = p->cfl * h / p->sound;
+    if (amax > 0 && p->cfl * sqrt(h / amax) < dt)
+        dt = p->cfl * sqrt(h / amax);
+    if (nu > 0 && 0.125 * h * h / nu < dt)
+        dt = 0.125 * h * h / nu;
     return dt;
 }
 

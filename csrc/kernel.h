@@ -74,4 +74,51 @@ static inline void sph_kernel_grad(int dim, double h, const double *xij,
         g[a] = f * xij[a];
 }
 
+/*
+** S = dx^d sum_j W(x_j) over the points x_j of the square (cubic) lattice
+** of unit spacing dx = 1, with smoothing length h: the density of a
+** lattice at rest is S rho0 with masses rho0 dx^d. At h = 1, by hand
+** (report 3.1.1): 2-D 1.000862, 3-D 0.999972.
+*/
+static inline double sph_kernel_lattice_sum(int dim, double h)
+{
+    int range = (int)ceil(2.0 * h), a, b, c, cz = dim == 3 ? range : 0;
+    double sum = 0.0;
+    for (a = -range; a <= range; a++)
+        for (b = -range; b <= range; b++)
+            for (c = -cz; c <= cz; c++)
+                sum += sph_kernel_w(dim, h,
+                                    sqrt((double)(a * a + b * b + c * c)));
+    return sum;
+}
+
+/*
+** The shear factor C of the viscosity form (2.8) on the square (cubic)
+** lattice of unit spacing with smoothing length h: the x component of
+** 2(d+2) sum_j (v_ij.x_ij)/(r^2 + 0.01 h^2) grad W_ij for the field
+** u_x = y^2/2, whose Laplacian is 1. For x_ij = -(a, b, c) only offsets
+** with a, b != 0 contribute:
+**     C = -(d+2) alpha sum a^2 b^2 (dW/dq)(r/h) / (h r (r^2 + 0.01 h^2)).
+** By hand at h = 1 (2-D: the 4 diagonals, 3-D: 4 at sqrt2 and 8 at sqrt3):
+** 2-D 0.658720, 3-D 0.707887; well below 1 because on a square lattice
+** shear is felt only through the diagonals (on a hexagonal one, 0.970).
+*/
+static inline double sph_kernel_shear_lattice_factor(int dim, double h)
+{
+    double alpha = dim == 2 ? 5.0 / (14.0 * SPH_PI * h * h)
+                            : 1.0 / (4.0 * SPH_PI * h * h * h);
+    int range = (int)ceil(2.0 * h), a, b, c, cz = dim == 3 ? range : 0;
+    double sum = 0.0;
+    for (a = -range; a <= range; a++)
+        for (b = -range; b <= range; b++)
+            for (c = -cz; c <= cz; c++) {
+                double r = sqrt((double)(a * a + b * b + c * c));
+                if (a == 0 || b == 0 || r >= 2.0 * h)
+                    continue;
+                sum += (double)(a * a * b * b) * sph_kernel_dshape(r / h) /
+                       (h * r * (r * r + 0.01 * h * h));
+            }
+    return -(dim + 2) * alpha * sum;
+}
+
 #endif /* SPH_KERNEL_H */

@@ -41,8 +41,12 @@ static const key_spec KEYS[] = {
     {"simulation", "dimension", KT_INTEGER, NULL, 2, 3, 0, 0, "2 or 3", "",
      "Space dimension.", SIM(dimension)},
     {"simulation", "spacing", KT_NUMBER, NULL, 0, INF, 1, 0, "> 0", "m",
-     "Particle spacing h, also the smoothing length; the kernel support is "
-     "2h and the particle mass rho0 h^d.", SIM(spacing)},
+     "Particle spacing dx; the particle mass is rho0 dx^d.", SIM(spacing)},
+    {"simulation", "smoothing_ratio", KT_NUMBER, "1", 1, 2, 0, 0, "1 to 2",
+     "",
+     "Smoothing length h over spacing; 1 is the report's h = dx (kernel "
+     "support 2 dx); 1.1 makes the gradient exact to 0.4 % on square and "
+     "hexagonal packings alike.", SIM(smoothing_ratio)},
     {"simulation", "time_step", KT_NUMBER, NULL, 0, INF, 1, 0, "> 0", "s",
      "Time step; with adaptive = true the largest step allowed.",
      SIM(time_step)},
@@ -81,6 +85,12 @@ static const key_spec KEYS[] = {
      "true/false", "",
      "Set negative pressures to 0 (free surfaces without tension).",
      SIM(clamp_negative_pressure)},
+    {"fluid", "viscosity_correction", KT_BOOL, "false", 0, 1, 0, 0,
+     "true/false", "",
+     "Divide the viscosity term by its shear factor C on the square "
+     "lattice the fluid starts on (C = 0.659 in 2-D, 0.708 in 3-D at h = "
+     "dx), for laminar flows that keep that lattice.",
+     SIM(viscosity_correction)},
 
     {"container", "min", KT_VECTOR, NULL, 0, 0, 0, 0, "below max", "m",
      "Lower corner of the inside of the container (walls lie outside).",
@@ -526,6 +536,14 @@ static int32_t cross_check(const sph_scene *s, const char *container_where,
             outer_hi[a] = s->container_max[a] + s->layers * s->spacing;
         }
     }
+    /* a fluid particle half a spacing inside must see walls down to the
+       support: layers * dx >= 2h - dx/2 */
+    if (s->layers < 2.0 * s->smoothing_ratio - 0.5 - GEO_EPS)
+        return sph__fail(err, SPH_ERROR_RANGE,
+                         "%s: container.layers = %d is too thin for "
+                         "simulation.smoothing_ratio = %g (needs at least "
+                         "%d)", container_where, s->layers, s->smoothing_ratio,
+                         (int)ceil(2.0 * s->smoothing_ratio - 0.5 - GEO_EPS));
     if (s->block_count == 0 && s->particle_count == 0)
         return sph__fail(err, SPH_ERROR_MISSING,
                          "%s: no fluid: add a [fluid_block] or [particle] "

@@ -24,7 +24,8 @@ typedef struct sph_scene_particle {
 typedef struct sph_scene {
     /* [simulation] */
     int32_t dimension;
-    double spacing;      /* h [m] */
+    double spacing;      /* dx [m] */
+    double smoothing_ratio; /* h / dx */
     double time_step;    /* fixed dt, or the largest dt when adaptive [s] */
     double end_time;     /* [s] */
     double gravity[3];   /* [m/s^2] */
@@ -38,6 +39,7 @@ typedef struct sph_scene {
     double boundary_viscosity; /* nu at walls [m^2/s] */
     double exponent;     /* Tait gamma, 1 = report (2.10) */
     int32_t clamp_negative_pressure;
+    int32_t viscosity_correction;
     /* [container] */
     double container_min[3], container_max[3];
     int32_t layers;

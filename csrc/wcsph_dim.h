@@ -77,7 +77,7 @@ SPH_CLONES static void NAME(boundary_volume_block)(sph_world *w,
     const sph_grid *g = &w->grid;
     const sph_real *const *bx = (const sph_real *const *)w->bx;
     const sph_real inv_h = (sph_real)(1.0 / w->p.h);
-    const double alpha = w->p.alpha;
+    const double alpha = w->p.alpha, cap = w->p.lattice_volume;
     int32_t i;
     for (i = begin; i < end; i++) {
         sph_segment seg[SPH_MAX_SEGMENTS];
@@ -90,8 +90,17 @@ SPH_CLONES static void NAME(boundary_volume_block)(sph_world *w,
                                    bx[1][i] - seg[s].shift[1],
                                    DIM == 3 ? bx[2][i] - seg[s].shift[2] : 0,
                                    inv_h);
-        /* the sum includes the particle itself, so it is > 0 */
-        w->bvol[i] = (sph_real)(1.0 / (alpha * (double)sum));
+        /* Akinci's V_b, capped at the volume a particle has in the full
+           lattice: a wall's fluid-facing layer sees only half a lattice of
+           boundary neighbours and would get 1.19 dx^2 (2-D), making the
+           fluid beside it 3 % over-dense at rest; capped, every lattice
+           wall has the report's equal masses, and samplings denser than
+           the lattice (an obstacle against a wall) keep 1/sum W. The sum
+           includes the particle itself, so it is > 0. */
+        {
+            double vb = 1.0 / (alpha * (double)sum);
+            w->bvol[i] = (sph_real)(vb < cap ? vb : cap);
+        }
     }
 }
 
@@ -183,8 +192,9 @@ SPH_CLONES static void NAME(force_block)(sph_world *w, int32_t blk)
     const sph_real two_rho0 = (sph_real)(2.0 * p->rho0);
     /* (2.8): a_visc = 2(d+2) nu sum_j (m_j/rho_j) (v_ij.x_ij) /
        (|x_ij|^2 + 0.01 h^2) grad W_ij */
-    const sph_real visc = (sph_real)(2.0 * (DIM + 2) * p->nu);
-    const sph_real visc_b = (sph_real)(2.0 * (DIM + 2) * p->nu_b);
+    const sph_real visc = (sph_real)(2.0 * (DIM + 2) * p->nu * p->visc_scale);
+    const sph_real visc_b =
+        (sph_real)(2.0 * (DIM + 2) * p->nu_b * p->visc_scale);
     const sph_real eps = (sph_real)(0.01 * p->h * p->h);
     const sph_real four_h2 = (sph_real)(4.0 * p->h * p->h);
     /* grad W = (alpha/h) (dW/dq) x_ij / r; the loops sum (dW/dq) x_ij / r */
@@ -263,13 +273,18 @@ SPH_CLONES static void NAME(force_block)(sph_world *w, int32_t blk)
                 const sph_real py = x[1][i] - bs[s].shift[1];
                 const sph_real pz = DIM == 3 ? x[2][i] - bs[s].shift[2] : 0;
                 const sph_real *restrict x0 = bx[0], *restrict x1 = bx[1];
+                const sph_real *restrict n0 = w->bn[0], *restrict n1 = w->bn[1];
+                const sph_real *restrict bc = w->bc, *restrict bd = w->bdepth;
 #if DIM == 3
-                const sph_real *restrict x2 = bx[2];
+                const sph_real *restrict x2 = bx[2], *restrict n2 = w->bn[2];
 #endif
                 const int32_t e = bs[s].end;
                 /* mirrored pressure p_b = p_i (report 3.3) with boundary
-                   mass rho0 V_b: -rho0 V_b 2 p_i/rho_i^2 grad W; wall
-                   viscosity with v_b = 0 and m_b/rho_b = V_b */
+                   mass rho0 V_b: -rho0 V_b 2 p_i/rho_i^2 grad W. Wall
+                   viscosity with m_b/rho_b = V_b and the no-slip wall
+                   velocity of Morris et al. (1997, eq. 31-32): v_b =
+                   -(d_b/d_i) v_i, v_ib = beta v_i, beta = min(1.5,
+                   1 + d_b/d_i), d the distances to the wall face */
                 const sph_real pb = -two_rho0 * pti;
                 (void)pz;
                 SPH_SIMD(reduction(+ : gx, gy, gz))
@@ -278,7 +293,7 @@ SPH_CLONES static void NAME(force_block)(sph_world *w, int32_t blk)
 #if DIM == 3
                     sph_real dz = pz - x2[j];
 #endif
-                    sph_real r2 = DIST2(dx, dy, dz), r, q, t1, t2, f, dv;
+                    sph_real r2 = DIST2(dx, dy, dz), r, q, t1, t2, f, dv, di;
                     r2 = r2 > 0 ? r2 : four_h2;
                     r = RSQRT(r2);
                     q = r * inv_h;
@@ -288,11 +303,19 @@ SPH_CLONES static void NAME(force_block)(sph_world *w, int32_t blk)
                     t2 = t2 > 0 ? t2 : 0;
 #if DIM == 3
                     dv = vx * dx + vy * dy + vz * dz;
+                    di = n0[j] * px + n1[j] * py + n2[j] * pz - bc[j];
 #else
                     dv = vx * dx + vy * dy;
+                    di = n0[j] * px + n1[j] * py - bc[j];
 #endif
-                    f = (-3 * t1 * t1 + 12 * t2 * t2) / (r * (r2 + eps));
-                    f *= bvol[j] * (pb * (r2 + eps) + visc_b * dv);
+                    /* beta = 1 + d_b/D with D = max(d_i, 2 d_b) caps it at
+                       1.5, also for a particle behind the face; one
+                       division gives 1/r, 1/(r^2 + 0.01h^2) and 1/D */
+                    di = di > 2 * bd[j] ? di : 2 * bd[j];
+                    f = (-3 * t1 * t1 + 12 * t2 * t2) /
+                        (r * (r2 + eps) * di);
+                    f *= bvol[j] * (pb * (r2 + eps) * di +
+                                    visc_b * dv * (di + bd[j]));
                     gx += f * dx;
                     gy += f * dy;
 #if DIM == 3

@@ -17,6 +17,7 @@
 #include "world.h"
 #include "geometry.h"
 #include "integrate.h"
+#include "kernel.h"
 #include "stats.h"
 #include "wcsph.h"
 
@@ -118,17 +119,30 @@ static void derive_params(sph_world *w)
     sph_params *p = &w->p;
     int32_t a;
     p->dim = s->dimension;
-    p->h = s->spacing;
-    p->support = 2.0 * s->spacing;
+    p->dx = s->spacing;
+    p->h = s->smoothing_ratio * s->spacing;
+    p->support = 2.0 * p->h;
     p->alpha = s->dimension == 2 ? 5.0 / (14.0 * SPH_PI * p->h * p->h)
                                  : 1.0 / (4.0 * SPH_PI * p->h * p->h * p->h);
-    p->mass = s->density * pow(s->spacing, s->dimension);
+    /* The lattice the fluid starts on sums the kernel to S/dx^d, not
+       1/dx^d (report 3.1.1: 1.001/h^2), so masses rho0 dx^d would start it
+       at S rho0: 0.09 % over rho0 in 2-D, which a stiff state equation
+       turns into a pressure near the whole hydrostatic head of a dam break.
+       Masses rho0 dx^d / S start it at rest, at rho0. */
+    p->lattice_volume = pow(s->spacing, s->dimension) /
+                        sph_kernel_lattice_sum(s->dimension,
+                                               s->smoothing_ratio);
+    p->mass = s->density * p->lattice_volume;
     p->rho0 = s->density;
     p->k = s->stiffness;
     p->gamma = s->exponent;
     p->clamp = s->clamp_negative_pressure;
     p->nu = s->viscosity;
     p->nu_b = s->boundary_viscosity;
+    p->visc_scale = s->viscosity_correction
+                        ? 1.0 / sph_kernel_shear_lattice_factor(
+                                    s->dimension, s->smoothing_ratio)
+                        : 1.0;
     p->dt = s->time_step;
     p->adaptive = s->adaptive;
     p->cfl = s->cfl;
@@ -150,10 +164,9 @@ static double fluid_bytes(int32_t dim)
 
 static double boundary_bytes(int32_t dim)
 {
-    /* positions, volume and id, plus key, order and a gather buffer while
-       binning */
-    return (dim + 1.0) * sizeof(sph_real) + 3.0 * sizeof(int32_t) +
-           sizeof(sph_real);
+    /* positions, face normal, face offset, depth, volume and id, plus key,
+       order and a gather buffer while binning */
+    return (2.0 * dim + 4.0) * sizeof(sph_real) + 3.0 * sizeof(int32_t);
 }
 
 static int64_t memory_limit(const sph_world_def *def)
@@ -229,7 +242,9 @@ static int allocate(sph_world *w, int64_t nf, int64_t nb)
          alloc_reals(w, w->a, dim, nf) && alloc_reals(w, &w->scratch, 1, nf) &&
          alloc_reals(w, &w->rho, 1, nf) &&
          alloc_reals(w, &w->pterm, 1, nf) && alloc_reals(w, &w->vol, 1, nf) &&
-         alloc_reals(w, w->bx, dim, nb) && alloc_reals(w, &w->bvol, 1, nb);
+         alloc_reals(w, w->bx, dim, nb) && alloc_reals(w, &w->bvol, 1, nb) &&
+         alloc_reals(w, w->bn, dim, nb) && alloc_reals(w, &w->bc, 1, nb) &&
+         alloc_reals(w, &w->bdepth, 1, nb);
     if (!ok)
         return 0;
     w->id = alloc_ints(w, nf);
@@ -284,8 +299,8 @@ static void bin_fluid(sph_world *w)
 static int bin_boundary(sph_world *w)
 {
     const int32_t nb = w->nb, dim = w->p.dim;
-    sph_real *tmp;
-    int32_t i, a;
+    sph_real *tmp, *arrays[8];
+    int32_t i, a, count = 0;
     sph__grid_keys(&w->grid, nb, (const sph_real *const *)w->bx, w->key,
                    w->threads);
     sph__grid_sort(&w->grid, nb, w->key, w->bcell_start, w->order);
@@ -294,9 +309,15 @@ static int bin_boundary(sph_world *w)
     if (!tmp)
         return 0;
     for (a = 0; a < dim; a++) {
+        arrays[count++] = w->bx[a];
+        arrays[count++] = w->bn[a];
+    }
+    arrays[count++] = w->bc;
+    arrays[count++] = w->bdepth;
+    for (a = 0; a < count; a++) {
         for (i = 0; i < nb; i++)
-            tmp[i] = w->bx[a][w->order[i]];
-        memcpy(w->bx[a], tmp, (size_t)nb * sizeof(sph_real));
+            tmp[i] = arrays[a][w->order[i]];
+        memcpy(arrays[a], tmp, (size_t)nb * sizeof(sph_real));
     }
     for (i = 0; i < nb; i++)
         w->bid[i] = w->order[i];
@@ -326,7 +347,17 @@ static int32_t build(sph_world *w, const sph_world_def *def)
                                "%s: out of memory for %lld fluid and %lld "
                                "boundary particles", w->scene.spacing_where,
                                (long long)nf, (long long)nb);
-    sph__geometry_fill(&w->scene, w->x, w->v, w->bx);
+    {
+        sph_boundary_out b;
+        int32_t a;
+        for (a = 0; a < 3; a++) {
+            b.x[a] = w->bx[a];
+            b.n[a] = w->bn[a];
+        }
+        b.c = w->bc;
+        b.depth = w->bdepth;
+        sph__geometry_fill(&w->scene, w->x, w->v, &b);
+    }
     for (i = 0; i < nf; i++)
         w->id[i] = (int32_t)i;
     if (!bin_boundary(w))
@@ -409,6 +440,7 @@ void sph_world_destroy(sph_world *w)
         sph__free(&alloc, w->v[a]);
         sph__free(&alloc, w->a[a]);
         sph__free(&alloc, w->bx[a]);
+        sph__free(&alloc, w->bn[a]);
     }
     sph__free(&alloc, w->scratch);
     sph__free(&alloc, w->rho);
@@ -421,6 +453,8 @@ void sph_world_destroy(sph_world *w)
     sph__free(&alloc, w->cell_start);
     sph__free(&alloc, w->bcell_start);
     sph__free(&alloc, w->bvol);
+    sph__free(&alloc, w->bc);
+    sph__free(&alloc, w->bdepth);
     sph__free(&alloc, w->bid);
     sph__free(&alloc, w->partial);
     sph__scene_free(&w->scene, &alloc);

@@ -15,13 +15,16 @@
 /* Constants of the method, derived once from the scene. */
 typedef struct sph_params {
     int32_t dim;
-    double h;              /* spacing = smoothing length [m] */
+    double dx;             /* particle spacing [m] */
+    double h;              /* smoothing length, smoothing_ratio * dx [m] */
     double support;        /* 2h: kernel support radius [m] */
     double alpha;          /* kernel normalisation (report 2.3) */
-    double mass;           /* rho0 h^d [kg] (report 2.1) */
+    double mass;           /* rho0 dx^d / S [kg] (report 2.1) */
+    double lattice_volume; /* dx^d / S: a particle's volume in the lattice */
     double rho0, k, gamma; /* state equation (2.10) */
     int32_t clamp;         /* negative pressure set to 0 */
     double nu, nu_b;       /* fluid and wall viscosity [m^2/s] */
+    double visc_scale;     /* 1, or 1/C with viscosity_correction */
     double gravity[3];
     double dt;             /* fixed step, or the largest adaptive step */
     int32_t adaptive;
@@ -76,6 +79,8 @@ struct sph_world {
     int32_t nb;
     sph_real *bx[3];
     sph_real *bvol;        /* V_b = 1 / sum_k W_bk (Akinci et al. 2012) */
+    sph_real *bn[3], *bc;  /* wall face n.x = c, n into the fluid */
+    sph_real *bdepth;      /* depth behind the face, c - n.x_b [m] */
     int32_t *bid;
     int32_t *bcell_start;
 

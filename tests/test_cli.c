@@ -126,7 +126,7 @@ static void test_cli_keys_documented(void **state)
          line = strtok_r(NULL, "\n", &save)) {
         if (!strstr(doc, line)) {
             print_error("scenes/README.md lacks the row: %s\n"
-                        "(regenerate it with ./sph --keys)\n", line);
+                        "(regenerate it with make scene-docs)\n", line);
             fail();
         }
         rows++;

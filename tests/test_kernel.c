@@ -196,6 +196,31 @@ static void test_kernel_gradient_fd(void **state)
         }
 }
 
+/* The lattice figures the world derives its masses and the viscosity
+** correction from (kernel.h), against the sums done by hand: the kernel
+** sum S (report 3.2) and the shear factor C of the viscosity form (2.8),
+** 2-D: 16 alpha |W'(sqrt2)| / (sqrt2 (2 + 0.01)) = 0.658720, 3-D:
+** 5 alpha (4 |W'(sqrt2)| / (sqrt2 2.01) + 8 |W'(sqrt3)| / (sqrt3 3.01))
+** = 0.707887, alpha = 5/(14 pi), 1/(4 pi). */
+static void test_kernel_lattice_figures(void **state)
+{
+    double a2 = 5.0 / (14.0 * SPH_PI), a3 = 1.0 / (4.0 * SPH_PI);
+    double w2 = 3.0 * (2.0 - sqrt(2.0)) * (2.0 - sqrt(2.0));
+    double w3 = 3.0 * (2.0 - sqrt(3.0)) * (2.0 - sqrt(3.0));
+    (void)state;
+    assert_near(sph_kernel_lattice_sum(2, 1.0), 1.000862, 1e-6);
+    assert_near(sph_kernel_lattice_sum(3, 1.0), 0.999972, 1e-6);
+    assert_near(sph_kernel_shear_lattice_factor(2, 1.0),
+                16.0 * a2 * w2 / (sqrt(2.0) * 2.01), 1e-12);
+    assert_near(sph_kernel_shear_lattice_factor(2, 1.0), 0.658720, 1e-6);
+    assert_near(sph_kernel_shear_lattice_factor(3, 1.0),
+                5.0 * a3 * (4.0 * w2 / (sqrt(2.0) * 2.01) +
+                            8.0 * w3 / (sqrt(3.0) * 3.01)), 1e-12);
+    assert_near(sph_kernel_shear_lattice_factor(3, 1.0), 0.707887, 1e-6);
+    /* a wider kernel sees more of the lattice: closer to 1 */
+    assert_true(sph_kernel_shear_lattice_factor(2, 2.0) > 0.95);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -206,6 +231,7 @@ int main(void)
         cmocka_unit_test(test_kernel_gradient_values),
         cmocka_unit_test(test_kernel_integral),
         cmocka_unit_test(test_kernel_gradient_fd),
+        cmocka_unit_test(test_kernel_lattice_figures),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

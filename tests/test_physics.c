@@ -72,7 +72,7 @@ static void test_wall_holds(void **state)
 /* Closed box, zero viscosity: the pressure forces of (2.7) are
 ** antisymmetric pair by pair, so the fluid's momentum changes only by
 ** gravity and the walls: P(t) - P(0) = sum dt (M g + F_wall), to rounding.
-** Mass is N rho0 h^2 exactly at every step. */
+** Mass is N rho0 h^2 / S (S = 1.000862) exactly at every step. */
 static void test_momentum_balance(void **state)
 {
     static const char *slosh =
@@ -87,7 +87,8 @@ static void test_momentum_balance(void **state)
     int n, a;
     (void)state;
     sph_world_stats(w, &s0, sizeof s0);
-    mass = 20 * 15 * 1000.0 * 0.01 * 0.01;
+    mass = s0.total_mass;
+    assert_near(mass, 20 * 15 * 1000.0 * 0.01 * 0.01 / LATTICE_SUM_2D, 1e-12);
     for (n = 0; n < 1500; n++) {
         assert_int_equal(sph_world_step(w), SPH_OK);
         sph_world_stats(w, &s, sizeof s);

@@ -26,6 +26,14 @@
         }                                                                    \
     } while (0)
 
+/* The kernel sum of the ideal lattice at h = dx, by hand (report 3.2):
+** S = (W(0) + 4 W(1) + 4 W(sqrt2)) h^2 = 5/(14 pi) (8 + 4 (2 - sqrt2)^3)
+** = 1.000862 in 2-D. Particle masses are rho0 h^2 / S. */
+#define LATTICE_SUM_2D \
+    (5.0 / (14.0 * 3.14159265358979323846) * \
+     (8.0 + 4.0 * (2.0 - 1.41421356237309505) * (2.0 - 1.41421356237309505) * \
+      (2.0 - 1.41421356237309505)))
+
 /* Creates a world from scene text with overrides; fails the test unless it
 ** succeeds. */
 static inline sph_world *make_world(const char *text, const char *const *sets,

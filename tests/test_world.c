@@ -111,10 +111,12 @@ static void test_read_creation_order(void **state)
 }
 
 /* Boundary: a 2-layer box around 20 x 20 cells has 24^2 - 20^2 = 176
-** particles. V_b = 1/sum W: in the middle of a two-layer wall the sum is
-** alpha (W(0) + 2W(1) + W(1) + 2W(sqrt2)) / alpha = 4 + 3 + 0.402020 =
-** 7.402020, so V_b = (14 pi / 5) / 7.402020 h^2 = 1.188386 h^2; inside a
-** solid block it is h^2 / 1.000862 (the equal-mass rule, report 3.3). */
+** particles. V_b = 1/sum W (Akinci) in the middle of a two-layer wall is
+** (W(0) + 2W(1) + W(1) + 2W(sqrt2)) / alpha = 4 + 3 + 0.402020 = 7.402020,
+** so 1/sum W = (14 pi / 5) / 7.402020 h^2 = 1.188386 h^2; it is capped at
+** the full-lattice volume h^2 / S with S = 1.000862 (report 3.1.1), which
+** is also V_b inside a solid block. Where two samplings overlap (an
+** obstacle layer on top of the wall) 1/sum W is below the cap and kept. */
 static void test_boundary_volumes(void **state)
 {
     static const char *extra =
@@ -133,11 +135,11 @@ static void test_boundary_volumes(void **state)
     for (i = 0; i < n; i++) {
         double px = x[3 * i], py = x[3 * i + 1];
         if (fabs(py + 0.005) < 1e-9 && px > 0.03 && px < 0.1) {
-            assert_near(v[i] / h2, 1.188386, 1e-5);
+            assert_near(v[i] / h2, 1.0 / LATTICE_SUM_2D, 1e-12);
             mid_wall++;
         }
         if (fabs(px - 0.175) < 1e-9 && fabs(py - 0.125) < 1e-9) {
-            assert_near(v[i] / h2, 1.0 / 1.000862, 1e-5);
+            assert_near(v[i] / h2, 1.0 / LATTICE_SUM_2D, 1e-12);
             inner++;
         }
         if (px > 0 && px < 0.2 && py > 0 && py < 0.2 && px < 0.15)
@@ -151,8 +153,10 @@ static void test_boundary_volumes(void **state)
     sph_world_destroy(w);
 }
 
-/* The initial density of a lone particle is m W(0) = rho0 h^2 20/(14 pi h^2)
-** = 0.454728 rho0; mass is N rho0 h^d and stays so. */
+/* Masses are rho0 h^d / S, S = 1.000862 in 2-D (the kernel sum of the
+** lattice, report 3.1.1), so that the lattice starts at rho0. The initial
+** density of a lone particle is m W(0) = (rho0 h^2/S) 20/(14 pi h^2) =
+** 0.454336 rho0. Mass is N m and stays so. */
 static void test_stats_and_mass(void **state)
 {
     static const char *lone =
@@ -167,16 +171,24 @@ static void test_stats_and_mass(void **state)
     assert_int_equal(sph_world_stats(w, &s, sizeof s), SPH_OK);
     assert_int_equal(s.step, 0);
     assert_near(s.time, 0.0, 0.0);
-    assert_near(s.max_density, 1000.0 * 20.0 / (14.0 * PI), 1e-9);
-    assert_near(s.avg_density_error, 20.0 / (14.0 * PI) - 1.0, 1e-12);
+    assert_near(s.max_density, 1000.0 * 20.0 / (14.0 * PI) / LATTICE_SUM_2D,
+                1e-9);
+    assert_near(s.max_density, 454.336, 1e-3);
+    assert_near(s.avg_density_error, s.max_density / 1000.0 - 1.0, 1e-12);
     sph_world_destroy(w);
 
     w = make_world(BOX_2D, NULL, 0, 2);
-    for (i = 0; i < 200; i++) {
-        assert_int_equal(sph_world_step(w), SPH_OK);
-        assert_int_equal(sph_world_stats(w, &s, sizeof s), SPH_OK);
-        assert_int_equal(s.n_fluid, 100);
-        assert_true(s.total_mass == 100 * 1000.0 * 0.01 * 0.01);
+    {
+        sph_stats s0;
+        assert_int_equal(sph_world_stats(w, &s0, sizeof s0), SPH_OK);
+        assert_near(s0.total_mass, 100 * 1000.0 * 0.01 * 0.01 / LATTICE_SUM_2D,
+                    1e-12);
+        for (i = 0; i < 200; i++) {
+            assert_int_equal(sph_world_step(w), SPH_OK);
+            assert_int_equal(sph_world_stats(w, &s, sizeof s), SPH_OK);
+            assert_int_equal(s.n_fluid, 100);
+            assert_true(s.total_mass == s0.total_mass);
+        }
     }
     assert_int_equal(s.step, 200);
     assert_near(s.time, 200 * 2e-4, 1e-15);
@@ -387,7 +399,7 @@ static void brute_force_density(const char *scene, const char *const *sets,
     sph_world *w = make_world(scene, sets, nsets, 2);
     int64_t nf, nb, i, j;
     int dim, a, k;
-    double h, rho0, *x, *bx, *bv, *rho, worst = 0;
+    double h, rho0, m, *x, *bx, *bv, *rho, worst = 0;
     (void)k;
     for (k = 0; k < steps; k++)
         assert_int_equal(sph_world_step(w), SPH_OK);
@@ -400,8 +412,13 @@ static void brute_force_density(const char *scene, const char *const *sets,
     bx = read_field(w, SPH_BOUNDARY, SPH_FIELD_POSITION);
     bv = read_field(w, SPH_BOUNDARY, SPH_FIELD_VOLUME);
     rho = read_field(w, SPH_FLUID, SPH_FIELD_DENSITY);
+    {
+        sph_stats st;
+        sph_world_stats(w, &st, sizeof st);
+        m = st.total_mass / (double)nf;
+    }
     for (i = 0; i < nf; i++) {
-        double sum = 0, m = rho0 * pow(h, dim);
+        double sum = 0;
         for (j = 0; j < nf + nb; j++) {
             const double *y = j < nf ? x + 3 * j : bx + 3 * (j - nf);
             double r2 = 0;
