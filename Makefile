@@ -88,15 +88,22 @@ test: test-c test-python
 
 # Python tests in a local virtual environment with pinned packages.
 VENV := $(BUILD)/venv
-$(VENV)/.stamp: bridge/requirements.txt bridge/requirements-test.txt tests/ensure_venv.sh
-	@sh tests/ensure_venv.sh $(PYTHON) $(VENV) bridge/requirements.txt bridge/requirements-test.txt
+REQUIREMENTS := bridge/requirements.txt bridge/requirements-tools.txt \
+                bridge/requirements-dds.txt bridge/requirements-test.txt
+$(VENV)/.stamp: $(REQUIREMENTS) tests/ensure_venv.sh
+	@sh tests/ensure_venv.sh $(PYTHON) $(VENV) $(REQUIREMENTS)
 	@touch $@
 
 venv: $(VENV)/.stamp
 
 test-python: all $(VENV)/.stamp
-	@if [ -d bridge/tests ]; then SPH_LIBRARY=$(CURDIR)/$(BUILD)/libsph.so \
-	    $(VENV)/bin/python -m pytest -q bridge/tests; fi
+	SPH_LIBRARY=$(CURDIR)/$(BUILD)/libsph.so $(VENV)/bin/python -m pytest -q \
+	    bridge/tests tests/validation
+
+# Validation against experiment and theory (QUICK=1: the CI form).
+validate: all $(VENV)/.stamp
+	SPH_LIBRARY=$(CURDIR)/$(BUILD)/libsph.so $(VENV)/bin/python -u \
+	    tests/validation/validate.py $(if $(QUICK),--quick) $(VALIDATE_ARGS)
 
 # Sanitizer build in its own directory, same sources and tests.
 ASAN := BUILD=build/asan SPH_BIN=build/asan/sph OPT="-O1 -g" \

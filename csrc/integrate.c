@@ -8,8 +8,8 @@
 double sph__time_step(const sph_world *w)
 {
     const sph_params *p = &w->p;
-    /* no-slip walls act like up to 1.5 nu_b (Morris et al. 1997, beta) */
-    double nu_f = p->nu * p->visc_scale, nu_w = 1.5 * p->nu_b * p->visc_scale;
+    /* no-slip walls act like up to 2 nu_b (the wall velocity beta <= 2) */
+    double nu_f = p->nu * p->visc_scale, nu_w = 2.0 * p->nu_b * p->visc_scale;
     double dt = p->dt, nu = nu_f > nu_w ? nu_f : nu_w, h = p->dx;
     double vmax = sqrt(w->v2_max), amax = sqrt(w->a2_max);
     if (!p->adaptive)

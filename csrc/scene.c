@@ -18,7 +18,8 @@ typedef enum key_type {
     KT_INTEGER,
     KT_VECTOR,
     KT_BOOL,
-    KT_AXES
+    KT_AXES,
+    KT_WORD      /* one of the words in range, stored as its index */
 } key_type;
 
 typedef struct key_spec {
@@ -85,6 +86,12 @@ static const key_spec KEYS[] = {
      "true/false", "",
      "Set negative pressures to 0 (free surfaces without tension).",
      SIM(clamp_negative_pressure)},
+    {"fluid", "boundary_pressure", KT_WORD, "mirrored", 0, 0, 0, 0,
+     "mirrored|conservative", "",
+     "Fluid-boundary pressure: mirrored, p_b = p_i (report 3.3, 2 p_i/rho_i^2); "
+     "conservative, p_i/rho_i^2 only, the force that follows from the "
+     "internal energy, which keeps inviscid flows' energy (use >= 3 "
+     "layers).", SIM(conservative_boundary)},
     {"fluid", "viscosity_correction", KT_BOOL, "false", 0, 1, 0, 0,
      "true/false", "",
      "Divide the viscosity term by its shear factor C on the square "
@@ -322,6 +329,25 @@ static int32_t parse_value(parse_ctx *c, const key_spec *k, const char *value,
         memcpy(field, v, sizeof v);
         return SPH_OK;
     }
+    case KT_WORD: {
+        /* the words are listed in k->range as "a|b|c" */
+        const char *r = k->range;
+        int32_t index = 0;
+        size_t n = strlen(value);
+        while (*r) {
+            const char *bar = strchr(r, '|');
+            size_t len = bar ? (size_t)(bar - r) : strlen(r);
+            if (len == n && strncmp(r, value, n) == 0) {
+                memcpy(field, &index, sizeof index);
+                return SPH_OK;
+            }
+            index++;
+            r += len + (bar != NULL);
+        }
+        return sph__fail(err, SPH_ERROR_VALUE,
+                         "%s: %s.%s: expected one of %s, got '%s'", where,
+                         k->section, k->key, k->range, value);
+    }
     case KT_AXES: {
         int32_t axes[3];
         if (!parse_axes(value, c->dimension, axes))
@@ -400,7 +426,7 @@ static int32_t read_section(parse_ctx *c, const char *name, int32_t s,
         if (rc != SPH_OK)
             return rc;
         if (scene && (k->type == KT_NUMBER || k->type == KT_INTEGER ||
-                      k->type == KT_BOOL)) {
+                      k->type == KT_BOOL || k->type == KT_WORD)) {
             const char *field = (const char *)base + k->offset;
             double d;
             if (k->type == KT_NUMBER) {
@@ -730,6 +756,7 @@ int32_t sph_scene_key(int32_t index, sph_key_info *out)
     case KT_VECTOR: out->type = "vector"; break;
     case KT_BOOL: out->type = "bool"; break;
     case KT_AXES: out->type = "axes"; break;
+    case KT_WORD: out->type = "word"; break;
     }
     out->default_value = k->def;
     if (!k->def && k->offset == SIM(boundary_viscosity))

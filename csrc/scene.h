@@ -40,6 +40,7 @@ typedef struct sph_scene {
     double exponent;     /* Tait gamma, 1 = report (2.10) */
     int32_t clamp_negative_pressure;
     int32_t viscosity_correction;
+    int32_t conservative_boundary; /* boundary_pressure = conservative */
     /* [container] */
     double container_min[3], container_max[3];
     int32_t layers;

@@ -189,7 +189,7 @@ SPH_CLONES static void NAME(force_block)(sph_world *w, int32_t blk)
     const sph_real *restrict bvol = w->bvol;
     const sph_real inv_h = (sph_real)(1.0 / p->h);
     const sph_real mass = (sph_real)p->mass;
-    const sph_real two_rho0 = (sph_real)(2.0 * p->rho0);
+    const sph_real wall_rho0 = (sph_real)(p->wall_pressure * p->rho0);
     /* (2.8): a_visc = 2(d+2) nu sum_j (m_j/rho_j) (v_ij.x_ij) /
        (|x_ij|^2 + 0.01 h^2) grad W_ij */
     const sph_real visc = (sph_real)(2.0 * (DIM + 2) * p->nu * p->visc_scale);
@@ -280,12 +280,19 @@ SPH_CLONES static void NAME(force_block)(sph_world *w, int32_t blk)
 #endif
                 const int32_t e = bs[s].end;
                 /* mirrored pressure p_b = p_i (report 3.3) with boundary
-                   mass rho0 V_b: -rho0 V_b 2 p_i/rho_i^2 grad W. Wall
+                   mass rho0 V_b: -rho0 V_b 2 p_i/rho_i^2 grad W; or, with
+                   boundary_pressure = conservative, -rho0 V_b p_i/rho_i^2
+                   grad W: minus the gradient of sum m e(rho) through the
+                   boundary's share of rho_i, which the mirrored form
+                   doubles and so pumps energy into inviscid flows. Wall
                    viscosity with m_b/rho_b = V_b and the no-slip wall
                    velocity of Morris et al. (1997, eq. 31-32): v_b =
-                   -(d_b/d_i) v_i, v_ib = beta v_i, beta = min(1.5,
-                   1 + d_b/d_i), d the distances to the wall face */
-                const sph_real pb = -two_rho0 * pti;
+                   -(d_b/d_i) v_i, v_ib = beta v_i, beta = 1 + d_b/d_i,
+                   d the distances to the wall face. Morris cap beta at
+                   1.5; here it is capped at 2, the mirror velocity
+                   v_b = -v_i, which leaves no slip (Poiseuille: 0.4 %
+                   of the wall-side shear slipped at 1.5) */
+                const sph_real pb = -wall_rho0 * pti;
                 (void)pz;
                 SPH_SIMD(reduction(+ : gx, gy, gz))
                 for (j = bs[s].begin; j < e; j++) {
@@ -308,10 +315,10 @@ SPH_CLONES static void NAME(force_block)(sph_world *w, int32_t blk)
                     dv = vx * dx + vy * dy;
                     di = n0[j] * px + n1[j] * py - bc[j];
 #endif
-                    /* beta = 1 + d_b/D with D = max(d_i, 2 d_b) caps it at
-                       1.5, also for a particle behind the face; one
+                    /* beta = 1 + d_b/D with D = max(d_i, d_b) caps it at
+                       2, also for a particle behind the face; one
                        division gives 1/r, 1/(r^2 + 0.01h^2) and 1/D */
-                    di = di > 2 * bd[j] ? di : 2 * bd[j];
+                    di = di > bd[j] ? di : bd[j];
                     f = (-3 * t1 * t1 + 12 * t2 * t2) /
                         (r * (r2 + eps) * di);
                     f *= bvol[j] * (pb * (r2 + eps) * di +

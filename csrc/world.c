@@ -137,6 +137,7 @@ static void derive_params(sph_world *w)
     p->k = s->stiffness;
     p->gamma = s->exponent;
     p->clamp = s->clamp_negative_pressure;
+    p->wall_pressure = s->conservative_boundary ? 1.0 : 2.0;
     p->nu = s->viscosity;
     p->nu_b = s->boundary_viscosity;
     p->visc_scale = s->viscosity_correction

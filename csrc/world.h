@@ -23,6 +23,7 @@ typedef struct sph_params {
     double lattice_volume; /* dx^d / S: a particle's volume in the lattice */
     double rho0, k, gamma; /* state equation (2.10) */
     int32_t clamp;         /* negative pressure set to 0 */
+    double wall_pressure;  /* 2 mirrored (report 3.3), 1 conservative */
     double nu, nu_b;       /* fluid and wall viscosity [m^2/s] */
     double visc_scale;     /* 1, or 1/C with viscosity_correction */
     double gravity[3];

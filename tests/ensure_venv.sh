@@ -13,6 +13,9 @@ fi
 rm -rf "$venv"
 "$py" -m venv "$venv"
 "$venv/bin/python" -m pip install -q --disable-pip-version-check --upgrade pip >/dev/null
-for r in "$@"; do
-    "$venv/bin/python" -m pip install -q --disable-pip-version-check -r "$r"
-done
+args=
+for r in "$@"; do args="$args -r $r"; done
+"$venv/bin/python" -m pip install -q --disable-pip-version-check $args
+# the repository's bridge/ on the path: python -m sph_bridge.* from anywhere
+site=$("$venv/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')
+(cd "$(dirname "$0")/../bridge" && pwd) > "$site/sph_bridge_repo.pth"

@@ -1,0 +1,254 @@
+"""The bridge node's logic without ROS: parameters, stepping, publishing
+pace, pause and reset, the boundary cloud once per world. The rclpy node
+(node.py) and the tests drive it with their own message family and
+publish callbacks.
+
+Each timer tick publishes the newest fluid cloud. Stepping follows the
+parameters: steps_per_publish steps a tick, or with realtime_factor > 0
+as many steps as keep simulated time at realtime_factor times wall time.
+When stepping takes longer than the timer period the simulation moves to
+a worker thread and the timer publishes whatever state is newest, so the
+publishing rate holds.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import threading
+import time
+from typing import Callable
+
+import numpy as np
+
+from .binding import BOUNDARY, SphError, World
+from .pointcloud import CloudPacker, MessageFamily, make_cloud, point_fields
+
+RELIABILITIES = ("reliable", "best_effort")
+
+
+@dataclasses.dataclass
+class BridgeParams:
+    """The node's parameters (ROS parameter names)."""
+    scene_file: str = ""
+    topic: str = "/sph/particles"
+    boundary_topic: str = "/sph/boundary"
+    frame_id: str = "sph"
+    publish_rate: float = 30.0        # Hz
+    steps_per_publish: int = 10       # steps a tick when realtime_factor = 0
+    realtime_factor: float = 0.0      # simulated s per wall s; 0: by steps
+    reliability: str = "best_effort"  # reliable | best_effort, keep-last 1
+    threads: int = 0                  # OpenMP threads; 0: default
+    threaded: str = "auto"            # auto | always | never: worker thread
+
+    def validate(self) -> None:
+        if not self.scene_file:
+            raise ValueError("scene_file: a scene file is required")
+        if not (self.publish_rate > 0 and np.isfinite(self.publish_rate)):
+            raise ValueError(f"publish_rate: must be > 0 Hz, got "
+                             f"{self.publish_rate}")
+        if self.steps_per_publish < 0:
+            raise ValueError("steps_per_publish: must be >= 0")
+        if not (self.realtime_factor >= 0 and
+                np.isfinite(self.realtime_factor)):
+            raise ValueError("realtime_factor: must be >= 0")
+        if self.reliability not in RELIABILITIES:
+            raise ValueError(f"reliability: one of {RELIABILITIES}, got "
+                             f"'{self.reliability}'")
+        if self.threaded not in ("auto", "always", "never"):
+            raise ValueError("threaded: auto, always or never")
+        if self.threads < 0:
+            raise ValueError("threads: must be >= 0")
+        if not self.topic or not self.frame_id:
+            raise ValueError("topic and frame_id must not be empty")
+
+
+def _wall_ns() -> int:
+    return time.time_ns()
+
+
+class BridgeCore:
+    """Owns the world; publish_cloud(msg) and publish_boundary(msg) are the
+    node's publishers; clock() gives the stamp in ns (the node's clock)."""
+
+    # a tick may not step longer than this many periods (catch-up bound)
+    MAX_TICK_PERIODS = 1.0
+    # ticks whose stepping overruns the period before moving to a worker
+    OVERRUNS_TO_THREAD = 3
+
+    def __init__(self, params: BridgeParams, family: MessageFamily,
+                 publish_cloud: Callable, publish_boundary: Callable,
+                 clock: Callable[[], int] = _wall_ns, overrides=()):
+        params.validate()
+        self.params = params
+        self.family = family
+        self.publish_cloud = publish_cloud
+        self.publish_boundary = publish_boundary
+        self.clock = clock
+        self.overrides = list(overrides)
+        self._fields = point_fields(family)
+        self._lock = threading.Lock()       # guards the world
+        self._latest_lock = threading.Lock()
+        self._latest = None                 # (sim time, step, packed bytes)
+        self._packer = CloudPacker()
+        self._worker = None
+        self._stop = threading.Event()
+        self._overruns = 0
+        self.paused = False
+        self.error: str | None = None       # set when the world failed
+        self.published = 0
+        self.boundary_published = 0
+        self.world = None
+        self._new_world()
+
+    # -- world --------------------------------------------------------------
+    def _new_world(self) -> None:
+        self.world = World(self.params.scene_file, overrides=self.overrides,
+                           threads=self.params.threads)
+        self.error = None
+        self._anchor()
+        self._snapshot()
+        self._boundary_due = True
+
+    def _anchor(self) -> None:
+        """Realtime pacing counts from here (start, reset, unpause)."""
+        self._wall0 = time.monotonic()
+        self._sim0 = self.world.time
+
+    def _snapshot(self) -> None:
+        data = self._packer.from_world(self.world).copy()
+        with self._latest_lock:
+            self._latest = (self.world.time, self.world.step_count, data)
+
+    def _advance(self, budget_s: float) -> None:
+        """Steps per the parameters, for at most budget_s of wall time."""
+        p = self.params
+        w = self.world
+        start = time.monotonic()
+        if p.realtime_factor > 0:
+            target = self._sim0 + p.realtime_factor * (time.monotonic()
+                                                       - self._wall0)
+            while w.time < target and time.monotonic() - start < budget_s:
+                w.step()
+        else:
+            for _ in range(p.steps_per_publish):
+                w.step()
+                if time.monotonic() - start > budget_s:
+                    break
+
+    def _step_guarded(self, budget_s: float) -> None:
+        with self._lock:
+            if self.paused or self.error:
+                return
+            try:
+                self._advance(budget_s)
+            except SphError as e:
+                self.error = e.message  # keep publishing the last state
+            self._snapshot()
+
+    # -- the timer ----------------------------------------------------------
+    @property
+    def period(self) -> float:
+        return 1.0 / self.params.publish_rate
+
+    @property
+    def threaded(self) -> bool:
+        return self._worker is not None
+
+    def tick(self) -> None:
+        """One timer callback: step (unless a worker does), then publish
+        the newest cloud, and the boundary once per world."""
+        if self._boundary_due:
+            self._publish_boundary()
+        if not self.threaded:
+            t0 = time.monotonic()
+            self._step_guarded(self.MAX_TICK_PERIODS * self.period)
+            overran = time.monotonic() - t0 > self.period
+            self._overruns = self._overruns + 1 if overran else 0
+            if (self.params.threaded == "always" or
+                    (self.params.threaded == "auto" and
+                     self._overruns >= self.OVERRUNS_TO_THREAD)):
+                self.start_worker()
+        with self._latest_lock:
+            latest = self._latest
+        if latest is not None:
+            self.publish_cloud(make_cloud(self.family, latest[2], self.clock(),
+                                          self.params.frame_id, self._fields))
+            self.published += 1
+
+    def _publish_boundary(self) -> None:
+        with self._lock:
+            data = self._packer.from_world(self.world, BOUNDARY).copy()
+        self.publish_boundary(make_cloud(self.family, data, self.clock(),
+                                         self.params.frame_id, self._fields))
+        self.boundary_published += 1
+        self._boundary_due = False
+
+    # -- worker -------------------------------------------------------------
+    def start_worker(self) -> None:
+        if self._worker is None:
+            self._stop.clear()
+            self._worker = threading.Thread(target=self._work, daemon=True,
+                                            name="sph-step")
+            self._worker.start()
+
+    def _work(self) -> None:
+        while not self._stop.is_set():
+            if self.paused or self.error:
+                self._stop.wait(self.period)
+                continue
+            self._step_guarded(self.period)
+            if self.params.realtime_factor > 0:
+                # ahead of real time: wait rather than spin
+                with self._lock:
+                    ahead = (self.world.time - self._sim0) / \
+                        self.params.realtime_factor - (time.monotonic()
+                                                       - self._wall0)
+                if ahead > 0:
+                    self._stop.wait(min(ahead, self.period))
+
+    def stop(self) -> None:
+        """Stops the worker (if any) and frees the world."""
+        self._stop.set()
+        if self._worker is not None:
+            self._worker.join()
+            self._worker = None
+        with self._lock:
+            if self.world is not None:
+                self.world.close()
+                self.world = None
+
+    # -- services -----------------------------------------------------------
+    def reset(self) -> tuple[bool, str]:
+        """~/reset (std_srvs/Trigger): rebuilds the world from the scene."""
+        worker = self._worker is not None
+        self._stop.set()
+        if worker:
+            self._worker.join()
+            self._worker = None
+        with self._lock:
+            self.world.close()
+            try:
+                self._new_world()
+            except SphError as e:
+                self.error = e.message
+                return False, f"reset failed: {e.message}"
+        if worker:
+            self.start_worker()
+        return True, (f"reset {self.params.scene_file}: "
+                      f"{self.world.fluid_count} fluid particles at t = 0")
+
+    def set_paused(self, paused: bool) -> tuple[bool, str]:
+        """~/pause (std_srvs/SetBool): true pauses, false resumes."""
+        with self._lock:
+            was = self.paused
+            self.paused = bool(paused)
+            if was and not self.paused:
+                self._anchor()
+            t = self.world.time
+        return True, f"{'paused' if self.paused else 'running'} at t = {t:.6g} s"
+
+    # -- reading ------------------------------------------------------------
+    def latest(self):
+        """(sim time, step, packed points) of the newest state."""
+        with self._latest_lock:
+            return self._latest

@@ -1,0 +1,156 @@
+"""Live ROS-wire publishing without ROS, over Cyclone DDS (the optional
+extra, bridge/requirements-dds.txt). Messages follow the ROS 2 conventions
+that rmw_cyclonedds uses: topic rt/sph/particles, type
+sensor_msgs::msg::dds_::PointCloud2_, plain CDR (XCDR1), so a ROS 2
+subscriber on Cyclone DDS receives sensor_msgs/PointCloud2.
+
+    python -m sph_bridge.dds SCENE.ini [--rate 30] [--steps-per-publish 10]
+        [--count N] [--topic /sph/particles] [--set section.key=value ...]
+
+The data field is declared sequence<uint8>, as ROS's uint8[] is, so the
+type description matches; Cyclone's Python serialiser would write such a
+sequence one element at a time, so the field's serialiser is replaced by
+Cyclone's bytes machine, which writes the same CDR (a length, then the
+bytes) in one bulk copy. That uses cyclonedds.idl._machinery, a private
+module of the pinned cyclonedds 11.0.1 (bridge/requirements-dds.txt).
+"""
+
+# no "from __future__ import annotations": cyclonedds reads the annotations
+
+import argparse
+import sys
+import time
+from dataclasses import dataclass, field
+
+from cyclonedds.idl import IdlStruct
+from cyclonedds.idl.types import int32, sequence, uint8, uint32
+
+from .binding import World
+from .pointcloud import FIELD_NAMES, FLOAT32, POINT_STEP, CloudPacker
+
+
+@dataclass
+class Time_(IdlStruct, typename="builtin_interfaces::msg::dds_::Time_"):
+    sec: int32 = 0
+    nanosec: uint32 = 0
+
+
+@dataclass
+class Header_(IdlStruct, typename="std_msgs::msg::dds_::Header_"):
+    stamp: Time_ = field(default_factory=Time_)
+    frame_id: str = ""
+
+
+@dataclass
+class PointField_(IdlStruct, typename="sensor_msgs::msg::dds_::PointField_"):
+    name: str = ""
+    offset: uint32 = 0
+    datatype: uint8 = 0
+    count: uint32 = 0
+
+
+@dataclass
+class PointCloud2_(IdlStruct, typename="sensor_msgs::msg::dds_::PointCloud2_"):
+    header: Header_ = field(default_factory=Header_)
+    height: uint32 = 0
+    width: uint32 = 0
+    fields: sequence[PointField_] = field(default_factory=list)
+    is_bigendian: bool = False
+    point_step: uint32 = 0
+    row_step: uint32 = 0
+    data: sequence[uint8] = b""
+    is_dense: bool = False
+
+
+def _bulk_data_field() -> None:
+    """Serialises PointCloud2_.data as one block (see the module's doc)."""
+    from cyclonedds.idl._machinery import BytesMachine
+    idl = PointCloud2_.__idl__
+    idl.populate()
+    for machine in (idl.v1_machine, idl.v2_machine):
+        machine.members_machines["data"] = BytesMachine()
+
+
+_bulk_data_field()
+
+
+def ros_topic(name: str) -> str:
+    """ROS topic /a/b as rmw names it on DDS: rt/a/b."""
+    return "rt/" + name.lstrip("/")
+
+
+def cloud_sample(data, stamp_ns: int, frame_id: str) -> PointCloud2_:
+    n = len(data) // POINT_STEP
+    return PointCloud2_(
+        header=Header_(stamp=Time_(sec=stamp_ns // 1_000_000_000,
+                                   nanosec=stamp_ns % 1_000_000_000),
+                       frame_id=frame_id),
+        height=1, width=n,
+        fields=[PointField_(name=f, offset=4 * i, datatype=FLOAT32, count=1)
+                for i, f in enumerate(FIELD_NAMES)],
+        is_bigendian=False, point_step=POINT_STEP, row_step=POINT_STEP * n,
+        data=bytes(data), is_dense=True)
+
+
+class DdsPublisher:
+    """A DDS writer of PointCloud2 on a ROS topic, keep-last 1."""
+
+    def __init__(self, topic: str = "/sph/particles", reliable: bool = True,
+                 domain_id: int = 0, transient_local: bool = False):
+        from cyclonedds.core import Policy, Qos
+        from cyclonedds.domain import DomainParticipant
+        from cyclonedds.pub import DataWriter
+        from cyclonedds.topic import Topic
+        self.participant = DomainParticipant(domain_id)
+        policies = [Policy.History.KeepLast(1),
+                    Policy.Reliability.Reliable(1_000_000_000) if reliable
+                    else Policy.Reliability.BestEffort,
+                    Policy.Durability.TransientLocal if transient_local
+                    else Policy.Durability.Volatile]
+        self.topic = Topic(self.participant, ros_topic(topic), PointCloud2_)
+        self.writer = DataWriter(self.participant, self.topic, Qos(*policies))
+
+    def publish(self, data, stamp_ns: int, frame_id: str = "sph") -> None:
+        self.writer.write(cloud_sample(data, stamp_ns, frame_id))
+
+    def matched(self) -> int:
+        return self.writer.get_matched_subscriptions().__len__()
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m sph_bridge.dds",
+                                 description=__doc__.split("\n\n")[0])
+    ap.add_argument("scene")
+    ap.add_argument("--rate", type=float, default=30.0, help="clouds per s")
+    ap.add_argument("--steps-per-publish", type=int, default=10)
+    ap.add_argument("--count", type=int, default=0, help="stop after N (0: never)")
+    ap.add_argument("--topic", default="/sph/particles")
+    ap.add_argument("--frame-id", default="sph")
+    ap.add_argument("--best-effort", action="store_true")
+    ap.add_argument("--wait-subscriber", type=float, default=0.0,
+                    help="seconds to wait for a subscriber before sending")
+    ap.add_argument("--set", action="append", default=[], dest="sets")
+    a = ap.parse_args(argv)
+    w = World(a.scene, overrides=a.sets)
+    pub = DdsPublisher(a.topic, reliable=not a.best_effort)
+    deadline = time.monotonic() + a.wait_subscriber
+    while a.wait_subscriber and pub.matched() == 0 and \
+            time.monotonic() < deadline:
+        time.sleep(0.05)
+    packer = CloudPacker()
+    sent, period = 0, 1.0 / a.rate
+    try:
+        while a.count == 0 or sent < a.count:
+            t0 = time.monotonic()
+            pub.publish(packer.from_world(w), time.time_ns(), a.frame_id)
+            sent += 1
+            w.step(a.steps_per_publish)
+            time.sleep(max(0.0, period - (time.monotonic() - t0)))
+    except KeyboardInterrupt:
+        pass
+    print(f"dds: {sent} clouds on {ros_topic(a.topic)}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

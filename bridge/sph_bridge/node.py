@@ -1,0 +1,119 @@
+"""The rclpy node sph_bridge (ROS 2 Jazzy): runs a libsph scene and
+publishes its particles as sensor_msgs/PointCloud2.
+
+    ros2 run sph_bridge sph_bridge --ros-args -p scene_file:=/path/scene.ini
+    ros2 launch sph_bridge sph.launch.py scene_file:=/path/scene.ini
+
+Parameters: scene_file (read-only), topic (/sph/particles), frame_id (sph),
+publish_rate [Hz], steps_per_publish, realtime_factor, reliability
+(reliable | best_effort; keep-last 1), threads, threaded (auto | always |
+never). The boundary is published once on /sph/boundary with
+transient-local durability, so late subscribers get it. Services: ~/reset
+(std_srvs/Trigger) and ~/pause (std_srvs/SetBool).
+
+All the logic is in core.BridgeCore, tested without ROS; this layer only
+maps it onto rclpy (tested where ROS 2 is installed).
+"""
+
+from __future__ import annotations
+
+import sys
+
+from .core import BridgeCore, BridgeParams
+from .pointcloud import rclpy_family
+
+
+def _make_node():
+    import rclpy
+    from rcl_interfaces.msg import ParameterDescriptor
+    from rclpy.node import Node
+    from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile,
+                           ReliabilityPolicy)
+    from sensor_msgs.msg import PointCloud2
+    from std_srvs.srv import SetBool, Trigger
+
+    class SphBridgeNode(Node):
+        def __init__(self):
+            super().__init__("sph_bridge")
+            d = BridgeParams()
+            ro = ParameterDescriptor(read_only=True,
+                                     description="libsph scene file (INI)")
+            self.declare_parameter("scene_file", "", ro)
+            for name in ("topic", "frame_id", "publish_rate",
+                         "steps_per_publish", "realtime_factor",
+                         "reliability", "threads", "threaded"):
+                self.declare_parameter(name, getattr(d, name))
+            g = lambda n: self.get_parameter(n).value  # noqa: E731
+            params = BridgeParams(
+                scene_file=g("scene_file"), topic=g("topic"),
+                frame_id=g("frame_id"),
+                publish_rate=float(g("publish_rate")),
+                steps_per_publish=int(g("steps_per_publish")),
+                realtime_factor=float(g("realtime_factor")),
+                reliability=g("reliability"), threads=int(g("threads")),
+                threaded=g("threaded"))
+            qos = QoSProfile(
+                history=HistoryPolicy.KEEP_LAST, depth=1,
+                reliability=ReliabilityPolicy.RELIABLE
+                if params.reliability == "reliable"
+                else ReliabilityPolicy.BEST_EFFORT)
+            latched = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                                 reliability=ReliabilityPolicy.RELIABLE,
+                                 durability=DurabilityPolicy.TRANSIENT_LOCAL)
+            self.cloud_pub = self.create_publisher(PointCloud2, params.topic,
+                                                   qos)
+            self.boundary_pub = self.create_publisher(
+                PointCloud2, params.boundary_topic, latched)
+            self.core = BridgeCore(
+                params, rclpy_family(), self.cloud_pub.publish,
+                self.boundary_pub.publish,
+                clock=lambda: self.get_clock().now().nanoseconds)
+            self.create_service(Trigger, "~/reset", self._reset)
+            self.create_service(SetBool, "~/pause", self._pause)
+            self.timer = self.create_timer(self.core.period, self._tick)
+            w = self.core.world
+            self.get_logger().info(
+                f"{params.scene_file}: {w.fluid_count} fluid, "
+                f"{w.boundary_count} boundary particles, publishing "
+                f"{params.topic} at {params.publish_rate:g} Hz")
+
+        def _tick(self):
+            self.core.tick()
+            if self.core.error:
+                self.get_logger().error(self.core.error, once=True)
+
+        def _reset(self, request, response):
+            response.success, response.message = self.core.reset()
+            return response
+
+        def _pause(self, request, response):
+            response.success, response.message = \
+                self.core.set_paused(request.data)
+            return response
+
+        def destroy_node(self):
+            self.core.stop()
+            return super().destroy_node()
+
+    return rclpy, SphBridgeNode
+
+
+def main(args=None) -> int:
+    rclpy, SphBridgeNode = _make_node()
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = SphBridgeNode()
+        rclpy.spin(node)
+    except KeyboardInterrupt:
+        pass  # Ctrl-C: shut down cleanly below
+    finally:
+        if node is not None:
+            node.destroy_node()
+        if rclpy.ok():
+            rclpy.shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,137 @@
+"""The particles as a sensor_msgs/PointCloud2, with numpy only.
+
+Layout: one point per particle, 24 bytes, little-endian float32 fields
+    x (0), y (4), z (8; 0 in 2-D), density (12), pressure (16), speed (20)
+height 1, width N, point_step 24, row_step 24 N, is_dense true, so RViz
+can colour the cloud by any field.
+
+make_cloud() builds the message from any family of message classes that
+take ROS field names as keyword arguments: rclpy's generated classes
+(rclpy_family) or rosbags' (rosbags_family). CloudPacker packs a world's
+state into a reused buffer without per-particle Python work.
+"""
+
+from __future__ import annotations
+
+import array
+import dataclasses
+from typing import Any, Callable
+
+import numpy as np
+
+FLOAT32 = 7  # sensor_msgs/PointField.FLOAT32
+FIELD_NAMES = ("x", "y", "z", "density", "pressure", "speed")
+POINT_STEP = 4 * len(FIELD_NAMES)
+POINT_DTYPE = np.dtype({"names": list(FIELD_NAMES),
+                        "formats": ["<f4"] * len(FIELD_NAMES),
+                        "offsets": [4 * i for i in range(len(FIELD_NAMES))],
+                        "itemsize": POINT_STEP})
+
+
+@dataclasses.dataclass(frozen=True)
+class MessageFamily:
+    """The classes a PointCloud2 is made of, and how its data field wants
+    the bytes (rclpy: bytes or array.array; rosbags: a uint8 ndarray)."""
+    PointCloud2: Any
+    PointField: Any
+    Header: Any
+    Time: Any
+    data: Callable[[np.ndarray], Any]
+
+
+def rosbags_family(typestore=None) -> MessageFamily:
+    """rosbags' ROS 2 Jazzy message classes."""
+    if typestore is None:
+        from rosbags.typesys import Stores, get_typestore
+        typestore = get_typestore(Stores.ROS2_JAZZY)
+    t = typestore.types
+    return MessageFamily(t["sensor_msgs/msg/PointCloud2"],
+                         t["sensor_msgs/msg/PointField"],
+                         t["std_msgs/msg/Header"],
+                         t["builtin_interfaces/msg/Time"],
+                         lambda u8: u8)
+
+
+def rclpy_family() -> MessageFamily:
+    """rclpy's generated classes (needs a sourced ROS 2 environment). The
+    data field gets an array.array('B'): assigning an ndarray or memoryview
+    makes rclpy convert it element by element."""
+    from builtin_interfaces.msg import Time
+    from sensor_msgs.msg import PointCloud2, PointField
+    from std_msgs.msg import Header
+    def to_array(u8):
+        a = array.array("B")
+        a.frombytes(u8)  # one bulk copy from the buffer
+        return a
+    return MessageFamily(PointCloud2, PointField, Header, Time, to_array)
+
+
+def point_fields(family: MessageFamily) -> list:
+    return [family.PointField(name=n, offset=4 * i, datatype=FLOAT32, count=1)
+            for i, n in enumerate(FIELD_NAMES)]
+
+
+def make_cloud(family: MessageFamily, data: np.ndarray, stamp_ns: int,
+               frame_id: str, fields=None):
+    """A PointCloud2 of family holding the packed points data (a uint8
+    array of N * 24 bytes, as CloudPacker makes)."""
+    n = data.size // POINT_STEP
+    stamp = family.Time(sec=int(stamp_ns // 1_000_000_000),
+                        nanosec=int(stamp_ns % 1_000_000_000))
+    return family.PointCloud2(
+        header=family.Header(stamp=stamp, frame_id=frame_id),
+        height=1, width=n, fields=fields if fields is not None
+        else point_fields(family),
+        is_bigendian=False, point_step=POINT_STEP, row_step=POINT_STEP * n,
+        data=family.data(data), is_dense=True)
+
+
+def pack(positions, densities, pressures, velocities, out=None) -> np.ndarray:
+    """Packs (n, 3) positions, n densities, n pressures and (n, 3)
+    velocities into n points; returns the (n, 6) little-endian float32
+    array (out, if given, is reused)."""
+    n = len(positions)
+    if out is None or out.shape != (n, len(FIELD_NAMES)):
+        out = np.empty((n, len(FIELD_NAMES)), dtype="<f4")
+    out[:, 0:3] = positions
+    out[:, 3] = densities
+    out[:, 4] = pressures
+    v = velocities
+    out[:, 5] = np.sqrt(v[:, 0] * v[:, 0] + v[:, 1] * v[:, 1]
+                        + v[:, 2] * v[:, 2])
+    return out
+
+
+def unpack(data) -> np.ndarray:
+    """The points of a PointCloud2 data field as a structured array."""
+    return np.frombuffer(bytes(data) if not isinstance(data, np.ndarray)
+                         else data.tobytes(), dtype=POINT_DTYPE)
+
+
+class CloudPacker:
+    """Reads a world's particles into reused buffers and packs them."""
+
+    def __init__(self):
+        self._n = -1
+
+    def _buffers(self, n: int) -> None:
+        if n != self._n:
+            self.pos = np.empty((n, 3))
+            self.vel = np.empty((n, 3))
+            self.rho = np.empty(n)
+            self.p = np.empty(n)
+            self.points = np.empty((n, len(FIELD_NAMES)), dtype="<f4")
+            self._n = n
+
+    def from_world(self, world, kind: int = 0) -> np.ndarray:
+        """The packed points of a world (kind 0 fluid, 1 boundary) as a
+        uint8 array of 24 bytes a point; it is a view of an internal buffer
+        that the next call overwrites."""
+        n = world.count(kind)
+        self._buffers(n)
+        world.read("position", kind, self.pos)
+        world.read("velocity", kind, self.vel)
+        world.read("density", kind, self.rho)
+        world.read("pressure", kind, self.p)
+        pack(self.pos, self.rho, self.p, self.vel, self.points)
+        return self.points.reshape(-1).view(np.uint8)

@@ -1,0 +1,133 @@
+"""Recording without ROS: a rosbag2 bag (MCAP storage, metadata version 9)
+with sensor_msgs/PointCloud2 on /sph/particles (one message every --every
+steps) and the boundary once on /sph/boundary, playable with
+`ros2 bag play BAG_DIR`.
+
+    python -m sph_bridge.record SCENE.ini BAG_DIR [--steps N | --end-time T]
+        [--every K] [--set section.key=value ...] [--frame-id sph]
+        [--topic /sph/particles] [--threads N]
+
+Message stamps, and the bag's timestamps, are the start of recording plus
+the simulated time, so the bag plays back at the simulated pace.
+"""
+
+from __future__ import annotations
+
+import argparse
+import pathlib
+import sys
+import time
+
+from .binding import BOUNDARY, World
+from .pointcloud import CloudPacker, make_cloud, point_fields, rosbags_family
+
+MSGTYPE = "sensor_msgs/msg/PointCloud2"
+
+
+def qos(transient_local: bool, reliable: bool = True):
+    """A keep-last 1 profile as rosbag2 records what a publisher offers."""
+    from rosbags.interfaces import (Qos, QosDurability, QosHistory,
+                                    QosLiveliness, QosReliability, QosTime)
+    zero = QosTime(0, 0)
+    return Qos(QosHistory.KEEP_LAST, 1,
+               QosReliability.RELIABLE if reliable else QosReliability.BEST_EFFORT,
+               QosDurability.TRANSIENT_LOCAL if transient_local
+               else QosDurability.VOLATILE,
+               zero, zero, QosLiveliness.AUTOMATIC, zero, False)
+
+
+class BagRecorder:
+    """Writes clouds of a world into a bag; use as a context manager."""
+
+    def __init__(self, bag_dir, topic: str = "/sph/particles",
+                 boundary_topic: str = "/sph/boundary", frame_id: str = "sph",
+                 start_ns: int | None = None):
+        from rosbags.rosbag2 import StoragePlugin, Writer
+        from rosbags.typesys import Stores, get_typestore
+        self.typestore = get_typestore(Stores.ROS2_JAZZY)
+        self.family = rosbags_family(self.typestore)
+        self.fields = point_fields(self.family)
+        self.frame_id = frame_id
+        self.start_ns = time.time_ns() if start_ns is None else start_ns
+        self.writer = Writer(pathlib.Path(bag_dir), version=9,
+                             storage_plugin=StoragePlugin.MCAP)
+        self.writer.open()
+        self.conn = self.writer.add_connection(
+            topic, MSGTYPE, typestore=self.typestore,
+            offered_qos_profiles=[qos(False)])
+        self.bconn = self.writer.add_connection(
+            boundary_topic, MSGTYPE, typestore=self.typestore,
+            offered_qos_profiles=[qos(True)])
+        self.packer = CloudPacker()
+        self.count = 0
+
+    def serialize(self, data, stamp_ns: int):
+        msg = make_cloud(self.family, data, stamp_ns, self.frame_id,
+                         self.fields)
+        return self.typestore.serialize_cdr(msg, MSGTYPE)
+
+    def write_world(self, world, kind: int = 0) -> None:
+        stamp = self.start_ns + int(round(world.time * 1e9))
+        data = self.packer.from_world(world, kind)
+        self.writer.write(self.bconn if kind == BOUNDARY else self.conn,
+                          stamp, self.serialize(data, stamp))
+        self.count += kind != BOUNDARY
+
+    def close(self) -> None:
+        self.writer.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+def record(scene, bag_dir, steps=None, end_time=None, every: int = 1,
+           overrides=(), topic="/sph/particles", frame_id="sph",
+           threads: int = 0) -> int:
+    """Runs the scene and records it; returns the number of clouds."""
+    w = World(scene, overrides=list(overrides), threads=threads)
+    t_end = end_time if end_time is not None else w.number("simulation.end_time")
+    try:
+        with BagRecorder(bag_dir, topic=topic, frame_id=frame_id) as bag:
+            bag.write_world(w, BOUNDARY)
+            bag.write_world(w)
+            while ((steps is None and w.time < t_end * (1 - 1e-12)) or
+                   (steps is not None and w.step_count < steps)):
+                w.step()
+                if w.step_count % every == 0:
+                    bag.write_world(w)
+            if w.step_count % every != 0:
+                bag.write_world(w)
+            return bag.count
+    finally:
+        w.close()
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m sph_bridge.record",
+                                 description=__doc__.split("\n\n")[0])
+    ap.add_argument("scene")
+    ap.add_argument("bag_dir", help="new directory for the bag")
+    g = ap.add_mutually_exclusive_group()
+    g.add_argument("--steps", type=int)
+    g.add_argument("--end-time", type=float)
+    ap.add_argument("--every", type=int, default=1, help="a cloud every K steps")
+    ap.add_argument("--set", action="append", default=[], dest="sets")
+    ap.add_argument("--topic", default="/sph/particles")
+    ap.add_argument("--frame-id", default="sph")
+    ap.add_argument("--threads", type=int, default=0)
+    a = ap.parse_args(argv)
+    if pathlib.Path(a.bag_dir).exists():
+        print(f"record: {a.bag_dir} exists; rosbag2 writes a new directory",
+              file=sys.stderr)
+        return 2
+    n = record(a.scene, a.bag_dir, a.steps, a.end_time, a.every, a.sets,
+               a.topic, a.frame_id, a.threads)
+    print(f"{a.bag_dir}: {n} clouds on {a.topic}, boundary on /sph/boundary")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

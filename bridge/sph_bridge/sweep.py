@@ -1,0 +1,121 @@
+"""Runs a scene over a list of values of one key and overlays a stats
+column of every run (the report's chapter 5 studies).
+
+    python -m sph_bridge.sweep scenes/slabs_2d.ini --key fluid.stiffness \\
+        --values 2000,6000,10000 [--column avg_density_error] \\
+        [--set section.key=value ...] [--steps N | --end-time T] \\
+        [--out DIR] [--every N]
+
+Writes DIR/sweep.csv (value, then the statistics of every row) and
+DIR/sweep_COLUMN.png; a run that becomes unstable is kept up to that step
+and marked in the CSV.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import pathlib
+import sys
+
+from .binding import Stats, UnstableError, World
+
+COLUMNS = [name for name, _ in Stats._fields_
+           if name not in ("momentum", "wall_force")]
+
+
+def run_one(scene, key: str, value: str, sets=(), steps=None, end_time=None,
+            every: int = 1, threads: int = 0) -> tuple[list[dict], str]:
+    """Rows of statistics of one run, and 'ok' or 'unstable at step N'."""
+    w = World(scene, overrides=list(sets) + [f"{key}={value}"],
+              threads=threads)
+    t_end = end_time if end_time is not None else w.number("simulation.end_time")
+    rows, status = [], "ok"
+    try:
+        rows.append(w.stats().as_dict())
+        while (steps is None and w.time < t_end * (1 - 1e-12)) or \
+                (steps is not None and w.step_count < steps):
+            w.step()
+            if w.step_count % every == 0:
+                rows.append(w.stats().as_dict())
+    except UnstableError:
+        status = f"unstable at step {w.step_count}"
+        rows.append(w.stats().as_dict())
+    finally:
+        w.close()
+    return rows, status
+
+
+def sweep(scene, key: str, values, column: str = "avg_density_error",
+          sets=(), steps=None, end_time=None, out="out/sweep", every=1,
+          threads: int = 0, title: str | None = None):
+    """Runs every value; writes the CSV and the overlay plot; returns
+    {value: (rows, status)} and the files written."""
+    out = pathlib.Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    results = {}
+    for v in values:
+        results[v] = run_one(scene, key, v, sets, steps, end_time, every,
+                             threads)
+    csv_path = out / "sweep.csv"
+    with open(csv_path, "w", newline="") as f:
+        wr = csv.writer(f)
+        wr.writerow([key, "status"] + COLUMNS)
+        for v, (rows, status) in results.items():
+            for r in rows:
+                wr.writerow([v, status] + [r[c] for c in COLUMNS])
+    png = out / f"sweep_{column}.png"
+    plot(results, key, column, png, title)
+    return results, [csv_path, png]
+
+
+def plot(results, key, column, path, title=None):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    for v, (rows, status) in results.items():
+        t = [r["time"] for r in rows]
+        y = [r[column] for r in rows]
+        label = f"{key.split('.')[-1]} = {v}" + ("" if status == "ok"
+                                                   else f" ({status})")
+        ax.plot(t, y, label=label, lw=1.2)
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel(column)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    if title:
+        ax.set_title(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m sph_bridge.sweep",
+                                 description=__doc__.split("\n\n")[0])
+    ap.add_argument("scene")
+    ap.add_argument("--key", required=True, help="section.key to vary")
+    ap.add_argument("--values", required=True, help="comma-separated values")
+    ap.add_argument("--column", default="avg_density_error", choices=COLUMNS)
+    ap.add_argument("--set", action="append", default=[], dest="sets",
+                    metavar="SECTION.KEY=VALUE")
+    g = ap.add_mutually_exclusive_group()
+    g.add_argument("--steps", type=int)
+    g.add_argument("--end-time", type=float)
+    ap.add_argument("--every", type=int, default=1, help="rows every N steps")
+    ap.add_argument("--out", default="out/sweep")
+    ap.add_argument("--threads", type=int, default=0)
+    a = ap.parse_args(argv)
+    results, files = sweep(a.scene, a.key, a.values.split(","), a.column,
+                           a.sets, a.steps, a.end_time, a.out, a.every,
+                           a.threads)
+    for v, (rows, status) in results.items():
+        print(f"{a.key}={v}: {len(rows)} rows, {status}")
+    for f in files:
+        print(f)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

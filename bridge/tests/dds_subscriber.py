@@ -1,0 +1,44 @@
+"""A second process for test_dds.py: subscribes to rt/<topic> as a ROS 2
+node on Cyclone DDS would, takes N samples and prints a JSON summary of
+them (field names, sizes, stamps, decoded points)."""
+
+import json
+import sys
+import time
+
+import numpy as np
+from cyclonedds.core import Policy, Qos
+from cyclonedds.domain import DomainParticipant
+from cyclonedds.sub import DataReader
+from cyclonedds.topic import Topic
+
+from sph_bridge.dds import PointCloud2_, ros_topic
+from sph_bridge.pointcloud import POINT_DTYPE
+
+
+def main():
+    topic, n, timeout = sys.argv[1], int(sys.argv[2]), float(sys.argv[3])
+    dp = DomainParticipant(0)
+    reader = DataReader(dp, Topic(dp, ros_topic(topic), PointCloud2_),
+                        Qos(Policy.Reliability.Reliable(1_000_000_000),
+                            Policy.History.KeepAll))
+    print(json.dumps({"ready": True}), flush=True)
+    got, deadline = [], time.monotonic() + timeout
+    while len(got) < n and time.monotonic() < deadline:
+        for s in reader.take(N=n):
+            pts = np.frombuffer(s.data, dtype=POINT_DTYPE)
+            got.append({
+                "fields": [f.name for f in s.fields],
+                "offsets": [f.offset for f in s.fields],
+                "width": s.width, "point_step": s.point_step,
+                "row_step": s.row_step, "is_dense": s.is_dense,
+                "frame_id": s.header.frame_id,
+                "stamp": s.header.stamp.sec * 10**9 + s.header.stamp.nanosec,
+                "x0": float(pts["x"][0]), "density0": float(pts["density"][0]),
+                "bytes": len(s.data)})
+        time.sleep(0.01)
+    print(json.dumps({"samples": got}), flush=True)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,112 @@
+"""The ctypes binding agrees with the C library: counts, arrays after N
+steps (against the sph command's VTK frames), errors with messages."""
+
+import subprocess
+
+import numpy as np
+import pytest
+
+from sph_bridge import binding
+from sph_bridge.binding import BOUNDARY, SphError, UnstableError, World
+from sph_bridge.vtk import frames, read_vtp
+
+
+def test_version_checked():
+    lib = binding.load_library()
+    v = lib.sph_version()
+    assert v // 10000 == binding.ABI_MAJOR and v >= binding.ABI_MIN
+    assert binding.version().count(".") == 2
+
+
+def test_counts_and_initial_lattice(hydro):
+    with World(hydro) as w:
+        # 0.1 x 0.2 m at 5 mm: 20 x 40; walls 2 layers around 20 x 60 cells
+        assert w.fluid_count == 800
+        assert w.boundary_count == 24 * 64 - 20 * 60
+        assert w.dimension == 2
+        x = w.positions()
+        assert x.shape == (800, 3) and x.dtype == np.float64
+        np.testing.assert_allclose(x[:3, 0], [0.0025, 0.0075, 0.0125])
+        assert np.all(x[:, 2] == 0)
+        assert w.number("fluid.stiffness") == 2e5
+        s = w.stats()
+        assert s.n_fluid == 800 and s.step == 0
+
+
+def test_agrees_with_cli_after_steps(hydro, cli, tmp_path):
+    """The same scene stepped by the sph command and through the binding
+    gives the same particles (the VTK frame is float32)."""
+    out = tmp_path / "run"
+    subprocess.run([str(cli), str(hydro), "--steps", "40", "--quiet",
+                    "--set", "output.frame_interval=0", "--out", str(out)],
+                   check=True)
+    t, last = frames(out)[-1]
+    v = read_vtp(last)
+    with World(hydro) as w:
+        w.step(40)
+        assert w.step_count == 40
+        assert abs(w.time - t) < 1e-9
+        np.testing.assert_allclose(v["points"], w.positions(), rtol=0,
+                                   atol=1e-7)
+        np.testing.assert_allclose(v["density"], w.densities(), rtol=1e-6)
+        np.testing.assert_allclose(v["velocity"], w.velocities(),
+                                   atol=1e-6)
+        b = read_vtp(out / "boundary.vtp")
+        np.testing.assert_allclose(b["points"], w.positions(BOUNDARY),
+                                   atol=1e-7)
+
+
+def test_errors_raise_with_message(hydro, tmp_path):
+    with pytest.raises(SphError) as e:
+        World(hydro, overrides=["fluid.stiffness=soft"])
+    assert e.value.name == "SPH_ERROR_VALUE"
+    assert "fluid.stiffness" in e.value.message
+    bad = tmp_path / "bad.ini"
+    bad.write_text(hydro.read_text().replace("dimension = 2",
+                                             "dimension = 5"))
+    with pytest.raises(SphError) as e:
+        World(bad)
+    assert e.value.name == "SPH_ERROR_RANGE"
+    assert f"{bad}:4:" in e.value.message and "simulation.dimension" in \
+        e.value.message
+    with pytest.raises(SphError) as e:
+        World(tmp_path / "missing.ini")
+    assert e.value.name == "SPH_ERROR_IO"
+    w = World(hydro)
+    with pytest.raises(ValueError):
+        w.read("position", out=np.zeros((10, 3)))
+    with pytest.raises(SphError) as e:
+        w.number("no.such")
+    assert "no.such" in e.value.message
+    w.close()
+    with pytest.raises(SphError):
+        w.step()
+
+
+def test_unstable_raises_and_keeps_state(hydro):
+    w = World(hydro, overrides=["simulation.adaptive=false",
+                                "simulation.time_step=0.01"])
+    with pytest.raises(UnstableError) as e:
+        w.step(200)
+    assert "unstable at step" in e.value.message
+    assert np.isfinite(w.positions()).any()
+    with pytest.raises(SphError) as e:
+        w.step()
+    assert e.value.name == "SPH_ERROR_STATE"
+    w.close()
+
+
+def test_threads_and_determinism(hydro):
+    def run(threads):
+        with World(hydro, threads=threads) as w:
+            w.step(30)
+            return w.positions(), w.densities()
+    a, b = run(1), run(2)
+    assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
+
+
+def test_scene_keys():
+    keys = binding.scene_keys()
+    names = {f"{k['section']}.{k['key']}" for k in keys}
+    assert {"simulation.dimension", "fluid.stiffness",
+            "fluid.viscosity"} <= names

@@ -1,0 +1,126 @@
+"""The node's logic without ROS (core.BridgeCore), with rosbags' message
+classes as the message family: parameters, steps per publish, realtime
+pacing, pause and reset, the boundary once per world, the worker thread."""
+
+import time
+
+import pytest
+
+from sph_bridge.core import BridgeCore, BridgeParams
+from sph_bridge.pointcloud import rosbags_family, unpack
+
+
+class Sink:
+    def __init__(self):
+        self.clouds, self.boundaries = [], []
+
+
+def make(scene, **kw):
+    sink = Sink()
+    stamp = iter(range(10**9, 10**12, 10**6))
+    core = BridgeCore(BridgeParams(scene_file=str(scene), **kw),
+                      rosbags_family(), sink.clouds.append,
+                      sink.boundaries.append, clock=lambda: next(stamp))
+    return core, sink
+
+
+def test_params_validated(hydro):
+    for bad in [dict(publish_rate=0), dict(steps_per_publish=-1),
+                dict(realtime_factor=-1), dict(reliability="sometimes"),
+                dict(threaded="maybe")]:
+        with pytest.raises(ValueError):
+            BridgeParams(scene_file=str(hydro), **bad).validate()
+    with pytest.raises(ValueError):
+        BridgeParams().validate()
+    p = BridgeParams(scene_file="x")
+    assert (p.topic, p.frame_id) == ("/sph/particles", "sph")
+
+
+def test_steps_per_publish_and_boundary_once(hydro):
+    core, sink = make(hydro, steps_per_publish=7, threaded="never")
+    for _ in range(3):
+        core.tick()
+    assert len(sink.clouds) == 3 and len(sink.boundaries) == 1
+    assert core.world.step_count == 21
+    assert sink.boundaries[0].width == core.world.boundary_count
+    last = sink.clouds[-1]
+    assert last.header.frame_id == "sph" and last.width == 800
+    stamps = [c.header.stamp.sec * 10**9 + c.header.stamp.nanosec
+              for c in sink.clouds]
+    assert stamps == sorted(stamps)
+    core.stop()
+
+
+def test_pause_and_reset(hydro):
+    core, sink = make(hydro, steps_per_publish=5, threaded="never")
+    core.tick()
+    ok, msg = core.set_paused(True)
+    assert ok and "paused" in msg
+    core.tick()
+    core.tick()
+    assert core.world.step_count == 5          # no steps while paused
+    assert len(sink.clouds) == 3               # but the cloud goes on
+    assert unpack(sink.clouds[1].data).tobytes() == \
+        unpack(sink.clouds[2].data).tobytes()
+    core.set_paused(False)
+    core.tick()
+    assert core.world.step_count == 10
+    ok, msg = core.reset()
+    assert ok and "t = 0" in msg
+    assert core.world.step_count == 0
+    core.tick()
+    assert len(sink.boundaries) == 2           # once per world
+    core.stop()
+
+
+def test_realtime_factor(hydro):
+    """Simulated time follows realtime_factor x wall time."""
+    core, sink = make(hydro, realtime_factor=0.05, threaded="never")
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < 0.6:
+        core.tick()
+        time.sleep(0.01)
+    wall = time.monotonic() - t0
+    sim = core.world.time
+    # within a step and the last sleep of 0.05 x wall
+    dt = core.world.stats().dt
+    assert 0.05 * (wall - 0.05) - dt <= sim <= 0.05 * wall + dt
+    core.stop()
+
+
+def test_worker_when_steps_are_slow(dam):
+    """With 1000 steps a publish the stepping outlasts the 100 Hz period:
+    the core moves it to a worker and the ticks keep publishing."""
+    core, sink = make(dam, publish_rate=100, steps_per_publish=1000)
+    for _ in range(core.OVERRUNS_TO_THREAD):
+        core.tick()
+    assert core.threaded
+    t0 = time.monotonic()
+    n0, s0 = len(sink.clouds), core.latest()[1]
+    while time.monotonic() - t0 < 0.5:
+        core.tick()
+        time.sleep(core.period)
+    assert len(sink.clouds) - n0 >= 20       # the timer is not held up
+    assert core.latest()[1] > s0 + 50        # while the worker steps on
+    ok, _ = core.reset()                     # reset stops and restarts it
+    assert ok and core.threaded
+    core.stop()
+    assert not core.threaded
+
+
+def test_error_keeps_last_state(hydro, tmp_path):
+    """An unstable world stops stepping; the node reports the library's
+    message and goes on publishing the last state; reset recovers."""
+    scene = tmp_path / "unstable.ini"
+    scene.write_text(hydro.read_text().replace("adaptive = true",
+                                               "adaptive = false")
+                     .replace("time_step = 1e-3", "time_step = 1e-2"))
+    core, sink = make(scene, steps_per_publish=100, threaded="never")
+    core.tick()
+    assert core.error and "unstable at step" in core.error
+    step = core.world.step_count
+    core.tick()
+    assert core.world.step_count == step and len(sink.clouds) == 2
+    ok, _ = core.reset()
+    assert ok and core.error is None and core.world.step_count == 0
+    core.stop()

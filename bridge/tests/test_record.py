@@ -1,0 +1,79 @@
+"""A recorded bag reads back with rosbags' reader and with the mcap
+reader: topic, type, message count, timestamps increasing, metadata
+version 9, offered QoS."""
+
+import numpy as np
+import pytest
+
+from sph_bridge.pointcloud import unpack
+from sph_bridge.record import main, record
+
+STEPS, EVERY = 30, 5
+
+
+@pytest.fixture
+def bag(hydro, tmp_path):
+    path = tmp_path / "bag"
+    n = record(hydro, path, steps=STEPS, every=EVERY)
+    assert n == STEPS // EVERY + 1
+    return path
+
+
+def test_rosbags_reader(bag):
+    from rosbags.rosbag2 import Reader
+    from rosbags.typesys import Stores, get_typestore
+    ts = get_typestore(Stores.ROS2_JAZZY)
+    from ruamel.yaml import YAML
+    info = YAML(typ="safe").load((bag / "metadata.yaml").read_text())[
+        "rosbag2_bagfile_information"]
+    assert info["version"] == 9 and info["storage_identifier"] == "mcap"
+    assert info["message_count"] == STEPS // EVERY + 2
+    with Reader(bag) as r:
+        topics = {c.topic: c for c in r.connections}
+        assert set(topics) == {"/sph/particles", "/sph/boundary"}
+        c = topics["/sph/particles"]
+        assert c.msgtype == "sensor_msgs/msg/PointCloud2"
+        assert c.msgcount == STEPS // EVERY + 1
+        qos = c.ext.offered_qos_profiles[0]
+        assert qos.depth == 1 and qos.history.name == "KEEP_LAST"
+        assert topics["/sph/boundary"].ext.offered_qos_profiles[0] \
+            .durability.name == "TRANSIENT_LOCAL"
+        stamps = []
+        for conn, t, raw in r.messages(connections=[c]):
+            msg = ts.deserialize_cdr(raw, conn.msgtype)
+            stamps.append(t)
+            assert msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec == t
+            assert msg.width == 800
+            assert np.all(unpack(msg.data)["density"] > 400)
+        assert np.all(np.diff(stamps) > 0)
+
+
+def test_mcap_reader(bag):
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+    files = list(bag.glob("*.mcap"))
+    assert len(files) == 1
+    with open(files[0], "rb") as f:
+        reader = make_reader(f, decoder_factories=[DecoderFactory()])
+        summary = reader.get_summary()
+        chans = {ch.topic: ch for ch in summary.channels.values()}
+        assert chans["/sph/particles"].message_encoding == "cdr"
+        schema = summary.schemas[chans["/sph/particles"].schema_id]
+        assert schema.name == "sensor_msgs/msg/PointCloud2"
+        counts = summary.statistics.channel_message_counts
+        assert counts[chans["/sph/particles"].id] == STEPS // EVERY + 1
+        assert counts[chans["/sph/boundary"].id] == 1
+        last = -1
+        for schema, channel, message, decoded in reader.iter_decoded_messages(
+                topics=["/sph/particles"]):
+            assert message.log_time > last
+            last = message.log_time
+            assert decoded.width == 800
+            assert [f.name for f in decoded.fields][:3] == ["x", "y", "z"]
+
+
+def test_cli_refuses_existing(hydro, tmp_path, capsys):
+    (tmp_path / "exists").mkdir()
+    assert main([str(hydro), str(tmp_path / "exists"), "--steps", "1"]) == 2
+    assert main([str(hydro), str(tmp_path / "new"), "--steps", "3"]) == 0
+    assert "4 clouds" in capsys.readouterr().out

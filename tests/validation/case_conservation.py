@@ -1,0 +1,127 @@
+"""Case 4: conservation in a closed box sloshing without viscosity: total
+mass exact, momentum balance against gravity and wall forces, energy
+drift; with the report's mirrored wall pressure and with the conservative
+one, and a wall-free control."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from common import (G, Result, Section, UnstableError, VSCENES, World, finish,
+                    plt)
+
+
+def internal_energy(rho, m, rho0, k):
+    """sum m e(rho), e = int_rho0^rho p/s^2 ds for p = k(s/rho0 - 1) with
+    negative pressure clamped: (k/rho0)(ln(rho/rho0) + rho0/rho - 1) above
+    rho0, 0 below."""
+    r = np.maximum(rho, rho0)
+    return float(np.sum(m * (k / rho0) * (np.log(r / rho0) + rho0 / r - 1)))
+
+
+def run(scene, overrides, threads, every=20):
+    """Steps to the end (or to an instability); returns the figures."""
+    w = World(scene, overrides=overrides, threads=threads)
+    t_end = w.number("simulation.end_time")
+    rho0 = w.number("fluid.density")
+    k = w.number("fluid.stiffness")
+    g = -G if "collide" not in str(scene) else 0.0
+    s0 = w.stats()
+    M, m = s0.total_mass, s0.total_mass / w.fluid_count
+    P0 = np.array(s0.momentum[:2])
+    J = np.zeros(2)
+    scale, worst_p, worst_m = 0.0, 0.0, 0.0
+    rec = {"t": [], "KE": [], "PE": [], "EI": []}
+    status = "ran to the end"
+
+    def sample(s):
+        rec["t"].append(s.time)
+        rec["KE"].append(s.kinetic_energy)
+        rec["PE"].append(s.potential_energy)
+        rec["EI"].append(internal_energy(w.densities(), m, rho0, k))
+
+    sample(s0)
+    try:
+        while w.time < t_end * (1 - 1e-12):
+            w.step()
+            s = w.stats()
+            J += s.dt * (np.array(s.wall_force[:2]) + M * np.array([0.0, g]))
+            scale += s.dt * M * max(abs(g), 1.0)
+            dP = np.array(s.momentum[:2]) - P0
+            worst_p = max(worst_p, float(np.max(np.abs(dP - J))) / scale)
+            worst_m = max(worst_m, abs(s.total_mass - M))
+            if s.step % every == 0:
+                sample(s)
+    except UnstableError:
+        status = f"unstable at t = {w.time:.2f} s"
+    sample(w.stats())
+    w.close()
+    r = {key: np.array(v) for key, v in rec.items()}
+    r["E"] = r["KE"] + r["PE"] + r["EI"]
+    # energy that can move: kinetic plus potential above the lowest seen
+    r["avail"] = r["KE"][0] + r["PE"][0] - r["PE"].min()
+    r.update(worst_p=worst_p, worst_m=worst_m, status=status, t_end=t_end)
+    return r
+
+
+def case(out, quick: bool, threads: int = 0) -> Section:
+    slosh = VSCENES / "slosh_2d.ini"
+    end = ["simulation.end_time=1.0"] if quick else []
+    cons = run(slosh, end, threads)
+    mirr = run(slosh, ["fluid.boundary_pressure=mirrored",
+                       "container.layers=2", "simulation.end_time=1.0"],
+               threads)
+    ctrl = run(VSCENES / "collide_periodic_2d.ini", [], threads)
+    rel = {n: (r["E"][-1] - r["E"][0]) / r["avail"]
+           for n, r in (("cons", cons), ("mirr", mirr), ("ctrl", ctrl))}
+
+    p = plt()
+    fig, ax = p.subplots(figsize=(6.4, 4))
+    for r, label in [(cons, "closed box, conservative wall pressure"),
+                     (mirr, "closed box, mirrored wall pressure (report)"),
+                     (ctrl, "periodic, no walls (control)")]:
+        ax.plot(r["t"], (r["E"] - r["E"][0]) / r["avail"], label=label)
+    finish(fig, ax, out / "conservation_energy.png", "Energy without viscosity",
+           "time [s]", "(E - E0) / available energy")
+
+    results = [
+        Result("conservation", "max |M(t) - M(0)| [kg]", cons["worst_m"],
+               "== 0", cons["worst_m"] == 0.0),
+        Result("conservation", "max |dP - impulse| / (M g t)",
+               cons["worst_p"], "<= 1e-9", cons["worst_p"] <= 1e-9, "{:.2e}"),
+        Result("conservation", "energy change / available, conservative",
+               rel["cons"], "|.| <= 0.02", abs(rel["cons"]) <= 0.02,
+               "{:+.4f}"),
+        Result("conservation", "energy change / available, mirrored (extra)",
+               rel["mirr"], mirr["status"], None, "{:+.3f}"),
+        Result("conservation", "energy change / available, no walls (extra)",
+               rel["ctrl"], "control", None, "{:+.4f}"),
+        Result("conservation", "max |dP - impulse| / (M g t), mirrored",
+               mirr["worst_p"], "<= 1e-9", mirr["worst_p"] <= 1e-9, "{:.2e}"),
+    ]
+    text = f"""`tests/validation/scenes/slosh_2d.ini`: a block 0.2 x 0.15 m thrown at
+0.5 m/s into a closed 0.4 x 0.3 m box, no viscosity, {cons['t_end']:g} s.
+The mass is the particle count times the particle mass and does not change.
+The fluid's momentum changes only through gravity and the walls: the
+symmetric pressure term (2.7) is antisymmetric pair by pair, so
+P(t) - P(0) - sum dt (M g + F_wall) stays at rounding level (largest
+{cons['worst_p']:.1e} of M g t; {mirr['worst_p']:.1e} with the mirrored
+walls). Energy E = kinetic + potential + internal (sum m int p/rho^2 drho,
+the energy of the clamped state equation) is compared with the energy
+available at the start (kinetic plus potential above rest).
+
+The report's mirrored wall pressure p_b = p_i (3.3) pushes with
+2 p_i/rho_i^2, twice the force that follows from E through the boundary's
+share of the density rho_i. The excess is not a gradient: as the fluid
+beside a wall compresses and relaxes it pumps energy in. Without viscosity
+the energy grows by {rel['mirr'] * 100:+.0f} % of the available energy
+within 1 s ({mirr['status']}; splashes end up leaving through the walls).
+`fluid.boundary_pressure = conservative` uses the single term: the energy
+then changes by {rel['cons'] * 100:+.2f} % over {cons['t_end']:g} s. It is
+a softer wall, so the scene uses 3 layers. The control, two blocks
+colliding in a box periodic in x and y without walls, changes its energy by
+{rel['ctrl'] * 100:+.2f} %: the fluid-fluid terms and the symplectic Euler
+step keep energy. The shipped scenes keep the report's mirrored pressure
+(with their viscosity the pumping is damped).
+"""
+    return Section("4. Conservation", results, text, ["conservation_energy.png"])

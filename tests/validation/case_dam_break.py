@@ -1,0 +1,172 @@
+"""Case 1: dam break against Martin & Moyce (1952), n^2 = 2.
+
+A column a wide and 2a high (scenes/dam_break_2d.ini, a = 0.05715 m)
+collapses; the surge front Z = x_front / a against T = t sqrt(2g/a) is
+compared with the experiment at several resolutions a/h.
+
+Front: the largest x among fluid particles with at least 3 others within
+2 spacings (the kernel support), so a lone splash does not count.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from common import (DATA, G, SCENES, Result, Section, World, finish,
+                    linear_fit, plt)
+
+A = 0.05715               # column width [m]
+T_END = 3.5               # last T sampled
+DT_SAMPLE = 0.05          # T between samples
+NEIGHBOURS = 3            # the front particle needs this many within 2 dx
+
+
+def experiment():
+    """(T, Z) of Martin & Moyce (1952), Table 2 (shared/data)."""
+    d = np.genfromtxt(DATA / "martin_moyce_1952_front_n2eq2.csv",
+                      delimiter=",", comments="#", skip_header=1,
+                      usecols=(0, 1))
+    return d[:, 0], d[:, 1]
+
+
+def front_x(x: np.ndarray, dx: float) -> float:
+    """Largest x of a particle with NEIGHBOURS others within 2 dx."""
+    order = np.argsort(-x[:, 0])
+    r2 = (2 * dx) ** 2
+    for i in order:
+        near = np.abs(x[:, 0] - x[i, 0]) < 2 * dx
+        d2 = np.sum((x[near, :2] - x[i, :2]) ** 2, axis=1)
+        if np.count_nonzero(d2 < r2) - 1 >= NEIGHBOURS:
+            return float(x[i, 0])
+    return float("nan")
+
+
+def run(res: int, threads: int = 0, extra=()):
+    """T, Z samples of one resolution, and the world at the end."""
+    dx = A / res
+    t_of = np.sqrt(A / (2 * G))
+    w = World(SCENES / "dam_break_2d.ini",
+              overrides=[f"simulation.spacing={dx!r}",
+                         f"simulation.end_time={T_END * t_of}", *extra],
+              threads=threads)
+    Ts, Zs = [], []
+    for T in np.arange(0.0, T_END + 1e-9, DT_SAMPLE):
+        w.run_until(T * t_of)
+        Ts.append(w.time / t_of)
+        Zs.append(front_x(w.positions(), dx) / A)
+    return np.array(Ts), np.array(Zs), w
+
+
+def area_kept(res: int, t_end: float, threads: int = 0) -> float:
+    """Fluid area once settled over the initial a x 2a: sum m/max(rho, rho0)
+    (surface particles, short of neighbours, count at their rest volume)."""
+    w = World(SCENES / "dam_break_2d.ini",
+              overrides=[f"simulation.spacing={A / res!r}",
+                         f"simulation.end_time={t_end}"], threads=threads)
+    w.run_until(t_end)
+    rho0 = w.number("fluid.density")
+    m = w.stats().total_mass / w.fluid_count
+    area = float(np.sum(m / np.maximum(w.densities(), rho0)))
+    w.close()
+    return area / (2 * A * A)
+
+
+def metrics(T, Z, Te, Ze):
+    """Front speed over 1.4 <= T <= 3.3, RMS relative error at the
+    experimental points up to T = 3.3, and the best-fit time shift."""
+    sel = (T >= 1.4) & (T <= 3.3)
+    speed = linear_fit(T[sel], Z[sel])[0]
+    esel = (Te >= 1.4) & (Te <= 3.35)
+    espeed = linear_fit(Te[esel], Ze[esel])[0]
+    m = Te <= 3.35
+    rms = float(np.sqrt(np.mean(((np.interp(Te[m], T, Z) - Ze[m])
+                                 / Ze[m]) ** 2)))
+    best = (0.0, rms)
+    for s in np.arange(0.0, 1.0, 0.01):
+        Zs = np.interp(Te[m] - s, T, Z)
+        r = float(np.sqrt(np.mean(((Zs - Ze[m]) / Ze[m]) ** 2)))
+        if r < best[1]:
+            best = (float(s), r)
+    return speed, espeed, rms, best
+
+
+def case(out, quick: bool, threads: int = 0) -> Section:
+    resolutions = [20, 40] if quick else [40, 80, 160]
+    Te, Ze = experiment()
+    runs = {}
+    for res in resolutions:
+        T, Z, w = run(res, threads)
+        runs[res] = (T, Z)
+        if res == resolutions[-1]:
+            from sph_bridge.render import render_world
+            render_world(w, out / "dam_break_final.png", "speed",
+                         f"dam break a/h = {res}, T = {T[-1]:.2f}")
+        w.close()
+    fine = resolutions[-1]
+    speed, espeed, rms, (shift, rms_shift) = metrics(*runs[fine], Te, Ze)
+    area = area_kept(20, 2.0 if quick else 4.0, threads)
+
+    p = plt()
+    fig, ax = p.subplots(figsize=(6.4, 4.4))
+    ax.plot(Te, Ze, "ko", ms=5, label="Martin & Moyce (1952)")
+    for res in resolutions:
+        ax.plot(*runs[res], lw=1.4, label=f"libsph a/h = {res}")
+    ax.set_xlim(0, T_END)
+    ax.set_ylim(1, 5)
+    finish(fig, ax, out / "dam_break_front.png",
+           "Dam break, n^2 = 2: surge front", "T = t sqrt(2g/a)",
+           "Z = x_front / a")
+
+    results = [
+        Result("dam_break", f"front speed dZ/dT, a/h={fine} (exp {espeed:.3f})",
+               speed, f"{espeed:.3f} +- 5 %",
+               abs(speed / espeed - 1) <= 0.05),
+        # at coarse resolution (quick) the error is smaller than converged
+        # (numerical dissipation slows the start): judged in the full run
+        Result("dam_break", f"RMS rel. error of Z, T <= 3.3, a/h={fine}",
+               rms, "<= 0.10" + (" (full run)" if quick else ""),
+               None if quick else rms <= 0.10),
+        Result("dam_break", "fluid area kept (settled, a/h=20)", area,
+               ">= 0.99", area >= 0.99),
+        Result("dam_break", "best-fit time shift dT (extra)", shift,
+               f"RMS then {rms_shift:.3f}", None),
+    ]
+    for res in resolutions[:-1]:
+        s, _, r, _ = metrics(*runs[res], Te, Ze)
+        results.append(Result("dam_break", f"a/h={res}: speed, RMS (extra)",
+                              s, f"RMS {r:.3f}", None))
+    # what moves the figures: the fluid's viscosity and wall friction
+    sens = []
+    if not quick:
+        for label, extra in [("nu = 1e-4", ["fluid.viscosity=1e-4"]),
+                             ("nu = 1e-3", ["fluid.viscosity=1e-3"]),
+                             ("nu_b = 3e-5", ["fluid.boundary_viscosity=3e-5"])]:
+            T, Z, w = run(80, threads, extra)
+            w.close()
+            s, _, r, _ = metrics(T, Z, Te, Ze)
+            sens.append(f"| {label} | {s:.3f} | {r:.3f} |")
+            results.append(Result("dam_break", f"a/h=80, {label}: speed, RMS "
+                                  "(extra)", s, f"RMS {r:.3f}", None))
+    sens_table = ("\n| a/h = 80, changed from the scene | front speed | RMS |\n"
+                  "|---|---|---|\n" + "\n".join(sens) + "\n") if sens else ""
+    text = f"""Column a = {A} m wide and 2a high (`scenes/dam_break_2d.ini`:
+nu = 3e-4 m^2/s, free-slip walls, c = 25 m/s) at a/h = {resolutions}.
+Front: the largest x among fluid particles with at least {NEIGHBOURS}
+others within 2 spacings (the kernel support), sampled every
+dT = {DT_SAMPLE}. The front speed is fitted over 1.4 <= T <= 3.3 (the
+experiment's over the same window: {espeed:.3f}); the RMS relative error is
+taken at the {int(np.sum(Te <= 3.35))} experimental points with T <= 3.3,
+without a time shift. The area kept is sum m / max(rho, rho0) of the
+settled fluid at a/h = 20 over the initial a x 2a.
+
+The front converges with resolution. It matches the first experimental
+point (T = 0.41) and the experiment's speed after T ~ 2, but runs ahead in
+between (0.8 < T < 2), the phase in which Martin & Moyce's gate was still
+opening. The scene's viscosity nu = 3e-4 m^2/s was chosen as an artificial
+viscosity (Monaghan alpha ~ 0.1) before any comparison; the table shows how
+a more or less viscous fluid, or wall friction, would move the figures, so
+the reader can see that passing the RMS criterion would be a matter of
+tuning the viscosity, which this validation does not do.
+{sens_table}"""
+    return Section("1. Dam break (Martin & Moyce 1952)", results, text,
+                   ["dam_break_front.png", "dam_break_final.png"])

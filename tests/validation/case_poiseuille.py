@@ -1,0 +1,143 @@
+"""Case 3: Poiseuille flow (Morris, Fox & Zhu 1997). A channel periodic
+along x, driven by a body force: the steady profile against
+u(y) = F y (L - y) / (2 nu), the start-up against the series solution, and
+the effective viscosity of the discrete Laplacian."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from common import Result, Section, VSCENES, World, plt
+
+L, F, NU = 1e-3, 1e-4, 1e-6
+UMAX = F * L * L / (8 * NU)
+TIMES = [0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0]
+
+
+def series(y, t, terms=200):
+    """Morris et al. (1997) eq. (21): the start-up from rest."""
+    u = F / (2 * NU) * y * (L - y)
+    for n in range(terms):
+        k = 2 * n + 1
+        u -= (4 * F * L * L / (NU * np.pi ** 3 * k ** 3)
+              * np.sin(np.pi * y * k / L)
+              * np.exp(-k * k * np.pi * np.pi * NU * t / (L * L)))
+    return u
+
+
+def run(correction: bool, threads: int = 0):
+    w = World(VSCENES / "poiseuille_2d.ini",
+              overrides=[f"fluid.viscosity_correction={str(correction).lower()}"],
+              threads=threads)
+    profiles = []
+    for t in TIMES:
+        w.run_until(t)
+        y = w.positions()[:, 1]
+        u = w.velocities()[:, 0]
+        profiles.append((w.time, y, u))
+    w.close()
+    return profiles
+
+
+def fit_viscosity(y, u):
+    """nu_eff and the slip length d of u = F/(2 nu)(y + d)(L + d - y), by
+    least squares over nu (linear in 1/nu) for each d on a fine grid."""
+    best = None
+    for d in np.linspace(-0.5, 1.0, 301) * 2.5e-5:
+        g = (y + d) * (L + d - y) * F / 2
+        inv = float(np.dot(g, u) / np.dot(g, g))
+        err = float(np.sum((u - g * inv) ** 2))
+        if best is None or err < best[0]:
+            best = (err, 1 / inv, d)
+    return best[1], best[2]
+
+
+def errors(profiles):
+    """Largest |u - u_series| / u_max over each sampled time."""
+    return [float(np.max(np.abs(u - series(y, t))) / UMAX)
+            for t, y, u in profiles]
+
+
+def lattice_shear_factor(h: float = 1.0) -> float:
+    """C of the viscosity form (2.8) on the unit square lattice, summed
+    here independently of the library: the x component of
+    8 sum_j (v_ij.x_ij)/(r^2 + 0.01h^2) grad W_ij for u_x = y^2/2."""
+    alpha = 5 / (14 * np.pi * h * h)
+    n = int(np.ceil(2 * h))
+    a, b = np.meshgrid(np.arange(-n, n + 1), np.arange(-n, n + 1))
+    a, b = a.ravel().astype(float), b.ravel().astype(float)
+    r = np.hypot(a, b)
+    m = (r > 0) & (r < 2 * h)
+    a, b, r = a[m], b[m], r[m]
+    q = r / h
+    dwdq = -3 * np.clip(2 - q, 0, None) ** 2 + 12 * np.clip(1 - q, 0, None) ** 2
+    xij = np.stack([-a, -b], 1)
+    vij = np.stack([-b * b / 2, 0 * b], 1)
+    grad = (alpha / h) * dwdq[:, None] * xij / r[:, None]
+    term = 8 * (np.sum(vij * xij, 1) / (r * r + 0.01 * h * h))[:, None] * grad
+    return float(term[:, 0].sum())
+
+
+def case(out, quick: bool, threads: int = 0) -> Section:
+    raw = run(False, threads)
+    cor = run(True, threads)
+    nu_raw, slip_raw = fit_viscosity(*raw[-1][1:])
+    nu_cor, slip_cor = fit_viscosity(*cor[-1][1:])
+    steady = errors(cor)[-1]
+    transient = max(errors(cor))
+    predicted = lattice_shear_factor()
+
+    p = plt()
+    fig, axs = p.subplots(1, 2, figsize=(9, 4), sharey=True)
+    yy = np.linspace(0, L, 200)
+    for ax, prof, title in [(axs[0], raw, "(2.8) as in the report"),
+                            (axs[1], cor, "with the lattice correction")]:
+        for t, y, u in prof:
+            o = np.argsort(y)
+            ax.plot(y[o] / L, u[o] / UMAX, ".", ms=2)
+            ax.plot(yy / L, series(yy, t) / UMAX, "k-", lw=0.8)
+        ax.set_xlabel("y / L")
+        ax.set_title(title)
+        ax.grid(alpha=0.3)
+    axs[0].set_ylabel("u / u_max")
+    fig.suptitle("Poiseuille start-up: particles (dots), series solution "
+                 "(lines), t = " + ", ".join(f"{t:g}" for t in TIMES) + " s")
+    fig.tight_layout()
+    fig.savefig(out / "poiseuille.png")
+    p.close(fig)
+
+    results = [
+        Result("poiseuille", "steady max |u - u_exact| / u_max", steady,
+               "<= 0.02", steady <= 0.02),
+        Result("poiseuille", "start-up max |u - u_series| / u_max", transient,
+               "<= 0.02", transient <= 0.02),
+        Result("poiseuille", "nu_eff / nu of (2.8) on the lattice", nu_raw / NU,
+               f"lattice {predicted:.4f} +- 2 %",
+               abs(nu_raw / NU / predicted - 1) <= 0.02),
+        Result("poiseuille", "nu_eff / nu with the correction", nu_cor / NU,
+               "1 +- 2 %", abs(nu_cor / NU - 1) <= 0.02),
+        Result("poiseuille", "wall slip length / dx (extra)", slip_cor / 2.5e-5,
+               "Morris walls", None),
+    ]
+    text = f"""`tests/validation/scenes/poiseuille_2d.ini` is the case of Morris et
+al. (1997): L = 1 mm, F = 1e-4 m/s^2, nu = 1e-6 m^2/s (u_max = 1.25e-5 m/s,
+Re = 0.0125), 40 particles across, periodic along x. Profiles are compared
+at t = {", ".join(f"{t:g}" for t in TIMES)} s with the series solution
+(their eq. 21); the effective viscosity and a slip length are fitted to the
+profile at t = 1 s.
+
+Measured effective viscosity of the Laplacian form (2.8): nu_eff =
+{nu_raw / NU:.4f} nu. The lattice sum predicts it: on the square lattice the
+fluid starts on (and keeps at this Reynolds number), shear is felt only
+through the four diagonal neighbours, and 2(d+2) sum_j V_j (v_ij.x_ij) /
+(r^2 + 0.01 h^2) grad W_ij applied to u = y^2/2 gives C = {predicted:.4f}
+instead of 1 (derived in `csrc/kernel.h`, tested in `test_kernel`); on a
+hexagonal packing it would be 0.970. `fluid.viscosity_correction = true`
+divides the term by C, which gives nu_eff = {nu_cor / NU:.4f} nu. The walls
+use the velocities of Morris et al. (v_b = -(d_b/d_i) v_i, beta <= 1.5),
+leaving a slip length of {slip_cor / 2.5e-5:.3f} dx (with v_b = 0 it was
+0.38 dx). Steady error {steady * 100:.2f} %, start-up error at most
+{transient * 100:.2f} % of u_max. Without the correction the profile is
+{(1 / (nu_raw / NU) - 1) * 100:.0f} % too fast.
+"""
+    return Section("3. Poiseuille flow", results, text, ["poiseuille.png"])
