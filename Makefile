@@ -49,7 +49,7 @@ $(BUILD)/bench: csrc/bench/bench.c $(BUILD)/libsph.a include/sph.h
 bench: $(BUILD)/bench
 	./$(BUILD)/bench --csv $(BUILD)/bench.csv $(BENCH_ARGS)
 
-.PHONY: scene-docs all test test-c test-python asan bench validate clean cmocka venv
+.PHONY: bench-bridge scene-docs all test test-c test-python asan bench validate clean cmocka venv
 
 all: $(SPH_BIN) $(BUILD)/libsph.a $(BUILD)/libsph.so
 
@@ -104,6 +104,11 @@ test-python: all $(VENV)/.stamp
 validate: all $(VENV)/.stamp
 	SPH_LIBRARY=$(CURDIR)/$(BUILD)/libsph.so $(VENV)/bin/python -u \
 	    tests/validation/validate.py $(if $(QUICK),--quick) $(VALIDATE_ARGS)
+
+# The ROS bridge's figures: cloud build, serialisation, record rate.
+bench-bridge: all $(VENV)/.stamp
+	SPH_LIBRARY=$(CURDIR)/$(BUILD)/libsph.so $(VENV)/bin/python -m \
+	    sph_bridge.bench --csv $(BUILD)/bench_bridge.csv
 
 # Sanitizer build in its own directory, same sources and tests.
 ASAN := BUILD=build/asan SPH_BIN=build/asan/sph OPT="-O1 -g" \

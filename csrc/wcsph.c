@@ -3,6 +3,7 @@
 ** wcsph_dim.h so that the pair loops see a fixed dimension.
 */
 #include "wcsph.h"
+#include "eos.h"
 #include "kernel.h"
 
 #include <math.h>
@@ -12,13 +13,6 @@
 #else
 #define RSQRT sqrt
 #endif
-
-double sph__pressure(const sph_params *p, double rho)
-{
-    double r = rho / p->rho0;
-    double pr = p->k * ((p->gamma == 1.0 ? r : pow(r, p->gamma)) - 1.0);
-    return (p->clamp && pr < 0.0) ? 0.0 : pr;
-}
 
 #define DIM 2
 #include "wcsph_dim.h"

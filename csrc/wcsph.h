@@ -9,9 +9,6 @@
 
 #include "world.h"
 
-/* p(rho) of the state equation (report 2.10; Tait's form for gamma != 1),
-** negative values set to 0 when clamping is on (free surfaces). */
-SPH_INTERNAL double sph__pressure(const sph_params *p, double rho);
 /* V_b = 1 / sum_k W_bk over boundary neighbours (Akinci et al. 2012,
 ** eq. 4), into w->bvol; needs the boundary binned. */
 SPH_INTERNAL void sph__boundary_volumes(sph_world *w);

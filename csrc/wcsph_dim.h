@@ -154,7 +154,7 @@ SPH_CLONES static void NAME(density_block)(sph_world *w, int32_t blk)
             /* (2.9) over fluid neighbours; boundary neighbours count as
                mass rho0 V_b (Akinci et al. 2012, eq. 6; report 3.3) */
             rho = cf * (double)sf + cb * (double)sb;
-            pr = sph__pressure(p, rho);
+            pr = sph_eos_pressure(p, rho);
             w->rho[i] = (sph_real)rho;
             w->pterm[i] = (sph_real)(pr / (rho * rho));
             w->vol[i] = (sph_real)(p->mass / rho);

@@ -19,6 +19,7 @@
 #include "integrate.h"
 #include "kernel.h"
 #include "stats.h"
+#include "eos.h"
 #include "wcsph.h"
 
 #include <errno.h>
@@ -554,11 +555,80 @@ const char *sph_world_errmsg(const sph_world *w)
     return w ? w->errmsg : "out of memory";
 }
 
-int32_t sph_world_read(sph_world *w, int32_t kind, int32_t field,
-                       double *out, int64_t capacity)
+/* Where a read puts component c of the particle created k-th: doubles
+** or floats, stride values apart. */
+typedef struct read_target {
+    double *d;
+    float *f;
+    int64_t stride;
+} read_target;
+
+static inline void put(const read_target *t, int64_t k, int32_t c, double v)
 {
-    int64_t n, width, i;
-    int32_t a, dim;
+    if (t->d)
+        t->d[k * t->stride + c] = v;
+    else
+        t->f[k * t->stride + c] = (float)v;
+}
+
+static int64_t field_width(int32_t field)
+{
+    return (field == SPH_FIELD_POSITION || field == SPH_FIELD_VELOCITY) ? 3
+                                                                        : 1;
+}
+
+/* One loop a field, particles in slot order, written in creation order. */
+static void read_into(const sph_world *w, int32_t kind, int32_t field,
+                      const read_target *t)
+{
+    const int fluid = kind == SPH_FLUID;
+    const int32_t *ids = fluid ? w->id : w->bid, dim = w->p.dim;
+    const int64_t n = fluid ? w->n : w->nb;
+    int64_t i;
+    int32_t a;
+    switch (field) {
+    case SPH_FIELD_POSITION:
+        for (i = 0; i < n; i++)
+            for (a = 0; a < 3; a++)
+                put(t, ids[i], a,
+                    a >= dim ? 0.0 : fluid ? (double)w->x[a][i]
+                                           : (double)w->bx[a][i]);
+        break;
+    case SPH_FIELD_VELOCITY:
+        for (i = 0; i < n; i++)
+            for (a = 0; a < 3; a++)
+                put(t, ids[i], a,
+                    (a < dim && fluid) ? (double)w->v[a][i] : 0.0);
+        break;
+    case SPH_FIELD_DENSITY:
+        for (i = 0; i < n; i++)
+            put(t, ids[i], 0, fluid ? (double)w->rho[i] : w->p.rho0);
+        break;
+    case SPH_FIELD_PRESSURE:
+        for (i = 0; i < n; i++)
+            put(t, ids[i], 0,
+                fluid ? sph_eos_pressure(&w->p, (double)w->rho[i]) : 0.0);
+        break;
+    case SPH_FIELD_VOLUME:
+        for (i = 0; i < n; i++)
+            put(t, ids[i], 0, fluid ? (double)w->vol[i] : (double)w->bvol[i]);
+        break;
+    case SPH_FIELD_SPEED:
+        for (i = 0; i < n; i++) {
+            double v2 = 0.0;
+            for (a = 0; fluid && a < dim; a++)
+                v2 += (double)w->v[a][i] * (double)w->v[a][i];
+            put(t, ids[i], 0, sqrt(v2));
+        }
+        break;
+    }
+}
+
+static int32_t check_read(sph_world *w, int32_t kind, int32_t field,
+                          const void *out, int64_t stride, int64_t capacity,
+                          const char *fn)
+{
+    int64_t n, width;
     if (!w)
         return SPH_ERROR_ARGUMENT;
     if (!usable(w))
@@ -566,43 +636,50 @@ int32_t sph_world_read(sph_world *w, int32_t kind, int32_t field,
     if ((kind != SPH_FLUID && kind != SPH_BOUNDARY) || field < 0 ||
         field >= SPH_FIELD_COUNT_ || !out)
         return sph__world_fail(w, SPH_ERROR_ARGUMENT,
-                               "sph_world_read: bad kind %d, field %d or "
-                               "NULL buffer", kind, field);
-    dim = w->p.dim;
+                               "%s: bad kind %d, field %d or NULL buffer", fn,
+                               kind, field);
     n = kind == SPH_FLUID ? w->n : w->nb;
-    width = (field == SPH_FIELD_POSITION || field == SPH_FIELD_VELOCITY) ? 3
-                                                                         : 1;
-    if (capacity < n * width)
+    width = field_width(field);
+    if (stride < width)
         return sph__world_fail(w, SPH_ERROR_ARGUMENT,
-                               "sph_world_read: buffer of %lld doubles, "
-                               "%lld needed", (long long)capacity,
-                               (long long)(n * width));
-    for (i = 0; i < n; i++) {
-        int64_t k = kind == SPH_FLUID ? w->id[i] : w->bid[i];
-        double *o = out + k * width;
-        switch (field) {
-        case SPH_FIELD_POSITION:
-        case SPH_FIELD_VELOCITY:
-            for (a = 0; a < 3; a++) {
-                double val = 0.0;
-                if (a < dim && kind == SPH_FLUID)
-                    val = field == SPH_FIELD_POSITION ? w->x[a][i] : w->v[a][i];
-                else if (a < dim && field == SPH_FIELD_POSITION)
-                    val = w->bx[a][i];
-                o[a] = val;
-            }
-            break;
-        case SPH_FIELD_DENSITY:
-            *o = kind == SPH_FLUID ? (double)w->rho[i] : w->p.rho0;
-            break;
-        case SPH_FIELD_PRESSURE:
-            *o = kind == SPH_FLUID ? sph__pressure(&w->p, w->rho[i]) : 0.0;
-            break;
-        case SPH_FIELD_VOLUME:
-            *o = kind == SPH_FLUID ? (double)w->vol[i] : (double)w->bvol[i];
-            break;
-        }
-    }
+                               "%s: stride %lld below the field's %lld "
+                               "values", fn, (long long)stride,
+                               (long long)width);
+    if (n > 0 && capacity < (n - 1) * stride + width)
+        return sph__world_fail(w, SPH_ERROR_ARGUMENT,
+                               "%s: buffer of %lld values, %lld needed", fn,
+                               (long long)capacity,
+                               (long long)((n - 1) * stride + width));
+    return SPH_OK;
+}
+
+int32_t sph_world_read(sph_world *w, int32_t kind, int32_t field,
+                       double *out, int64_t capacity)
+{
+    read_target t;
+    int32_t rc = check_read(w, kind, field, out, field_width(field), capacity,
+                            "sph_world_read");
+    if (rc != SPH_OK)
+        return rc;
+    t.d = out;
+    t.f = NULL;
+    t.stride = field_width(field);
+    read_into(w, kind, field, &t);
+    return SPH_OK;
+}
+
+int32_t sph_world_read_f32(sph_world *w, int32_t kind, int32_t field,
+                           float *out, int64_t stride, int64_t capacity)
+{
+    read_target t;
+    int32_t rc = check_read(w, kind, field, out, stride, capacity,
+                            "sph_world_read_f32");
+    if (rc != SPH_OK)
+        return rc;
+    t.d = NULL;
+    t.f = out;
+    t.stride = stride;
+    read_into(w, kind, field, &t);
     return SPH_OK;
 }
 

@@ -50,9 +50,9 @@ extern "C" {
 #endif
 
 #define SPH_VERSION_MAJOR 1
-#define SPH_VERSION_MINOR 0
+#define SPH_VERSION_MINOR 1
 #define SPH_VERSION_PATCH 0
-#define SPH_VERSION_STRING "1.0.0"
+#define SPH_VERSION_STRING "1.1.0"
 /* MAJOR * 10000 + MINOR * 100 + PATCH; compare with sph_version(). */
 #define SPH_VERSION_NUMBER \
     (SPH_VERSION_MAJOR * 10000 + SPH_VERSION_MINOR * 100 + SPH_VERSION_PATCH)
@@ -105,6 +105,7 @@ enum {
     SPH_FIELD_DENSITY = 2,  /* kg/m^3; boundary: rest density */
     SPH_FIELD_PRESSURE = 3, /* Pa; boundary: 0 (pressure is mirrored) */
     SPH_FIELD_VOLUME = 4,   /* m^d; fluid m/rho, boundary V_b (Akinci 2012) */
+    SPH_FIELD_SPEED = 5,    /* |v| [m/s]; 0 for boundary particles */
     SPH_FIELD_COUNT_
 };
 
@@ -177,6 +178,16 @@ SPH_API int64_t sph_world_step_count(const sph_world *w);
 */
 SPH_API int32_t sph_world_read(sph_world *w, int32_t kind, int32_t field,
                                double *out, int64_t capacity);
+
+/*
+** The same as float32, the particle created k-th at out + k * stride
+** (stride >= 3 for vector fields, >= 1 for scalars): reads with a common
+** stride and offsets interleave fields, e.g. into a point cloud. capacity
+** is the number of floats from out on; SPH_ERROR_ARGUMENT if too small.
+*/
+SPH_API int32_t sph_world_read_f32(sph_world *w, int32_t kind, int32_t field,
+                                   float *out, int64_t stride,
+                                   int64_t capacity);
 
 /* Per-step figures, all simulated quantities (identical for any thread
 ** count). Density figures are over fluid particles at the end of the step. */

@@ -110,6 +110,51 @@ static void test_read_creation_order(void **state)
     sph_world_destroy(w);
 }
 
+/* sph_world_read_f32 interleaves fields: positions at 0..2 and density
+** at 3 of a stride of 5 floats give the double reads rounded to float;
+** speed is |v|. Too small a buffer or stride is refused. */
+static void test_read_f32_interleaved(void **state)
+{
+    sph_world *w = make_world(BOX_2D, NULL, 0, 2);
+    int64_t n, i;
+    double *x, *v, *rho;
+    float *buf;
+    (void)state;
+    for (i = 0; i < 30; i++)
+        assert_int_equal(sph_world_step(w), SPH_OK);
+    n = sph_world_count(w, SPH_FLUID);
+    x = read_field(w, SPH_FLUID, SPH_FIELD_POSITION);
+    v = read_field(w, SPH_FLUID, SPH_FIELD_VELOCITY);
+    rho = read_field(w, SPH_FLUID, SPH_FIELD_DENSITY);
+    buf = (float *)malloc((size_t)(5 * n) * sizeof *buf);
+    assert_int_equal(sph_world_read_f32(w, SPH_FLUID, SPH_FIELD_POSITION, buf,
+                                        5, 5 * n), SPH_OK);
+    assert_int_equal(sph_world_read_f32(w, SPH_FLUID, SPH_FIELD_DENSITY,
+                                        buf + 3, 5, 5 * n - 3), SPH_OK);
+    assert_int_equal(sph_world_read_f32(w, SPH_FLUID, SPH_FIELD_SPEED,
+                                        buf + 4, 5, 5 * n - 4), SPH_OK);
+    for (i = 0; i < n; i++) {
+        double sp = sqrt(v[3 * i] * v[3 * i] + v[3 * i + 1] * v[3 * i + 1]);
+        assert_true(buf[5 * i] == (float)x[3 * i]);
+        assert_true(buf[5 * i + 1] == (float)x[3 * i + 1]);
+        assert_true(buf[5 * i + 2] == 0.0f);
+        assert_true(buf[5 * i + 3] == (float)rho[i]);
+        assert_near(buf[5 * i + 4], sp, 1e-6 * sp + 1e-12);
+    }
+    assert_int_equal(sph_world_read_f32(w, SPH_FLUID, SPH_FIELD_POSITION, buf,
+                                        2, 5 * n), SPH_ERROR_ARGUMENT);
+    assert_non_null(strstr(sph_world_errmsg(w), "stride"));
+    /* the last particle's density needs (n - 1) * 5 + 1 floats */
+    assert_int_equal(sph_world_read_f32(w, SPH_FLUID, SPH_FIELD_DENSITY,
+                                        buf + 3, 5, 5 * n - 5),
+                     SPH_ERROR_ARGUMENT);
+    free(buf);
+    free(x);
+    free(v);
+    free(rho);
+    sph_world_destroy(w);
+}
+
 /* Boundary: a 2-layer box around 20 x 20 cells has 24^2 - 20^2 = 176
 ** particles. V_b = 1/sum W (Akinci) in the middle of a two-layer wall is
 ** (W(0) + 2W(1) + W(1) + 2W(sqrt2)) / alpha = 4 + 3 + 0.402020 = 7.402020,
@@ -456,6 +501,7 @@ int main(void)
         cmocka_unit_test(test_status_table),
         cmocka_unit_test(test_null_handles),
         cmocka_unit_test(test_read_creation_order),
+        cmocka_unit_test(test_read_f32_interleaved),
         cmocka_unit_test(test_boundary_volumes),
         cmocka_unit_test(test_stats_and_mass),
         cmocka_unit_test(test_determinism),

@@ -20,12 +20,14 @@ import threading
 
 import numpy as np
 
-#: The ABI this binding was written for: major version 1, at least 1.0.0.
+#: The ABI this binding was written for: major version 1, at least 1.1.0
+#: (sph_world_read_f32).
 ABI_MAJOR = 1
-ABI_MIN = 10000
+ABI_MIN = 10100
 
 FLUID, BOUNDARY = 0, 1
-FIELDS = {"position": 0, "velocity": 1, "density": 2, "pressure": 3, "volume": 4}
+FIELDS = {"position": 0, "velocity": 1, "density": 2, "pressure": 3,
+          "volume": 4, "speed": 5}
 _VECTOR_FIELDS = {0, 1}
 
 STATUS_NAMES = [
@@ -149,6 +151,8 @@ def _declare(lib):
         "sph_world_step_count": (c.c_int64, [W]),
         "sph_world_read": (c.c_int32, [W, c.c_int32, c.c_int32,
                                        c.POINTER(c.c_double), c.c_int64]),
+        "sph_world_read_f32": (c.c_int32, [W, c.c_int32, c.c_int32,
+                                           c.c_void_p, c.c_int64, c.c_int64]),
         "sph_world_stats": (c.c_int32, [W, c.POINTER(Stats), c.c_size_t]),
         "sph_world_timings": (c.c_int32, [W, c.POINTER(Timings), c.c_size_t]),
         "sph_world_set_threads": (c.c_int32, [W, c.c_int32]),
@@ -323,6 +327,26 @@ class World:
         ptr = out.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
         self._check(self._lib.sph_world_read(self._handle(), kind, f, ptr,
                                              out.size))
+        return out
+
+    def read_f32(self, field: str, out: np.ndarray, column: int = 0,
+                 kind: int = FLUID) -> np.ndarray:
+        """Writes a field as float32 into columns column.. of out, a
+        C-contiguous float32 (n, m) array (one row a particle): reads into
+        several columns interleave fields in one buffer."""
+        f = FIELDS[field]
+        n = self.count(kind)
+        width = 3 if f in _VECTOR_FIELDS else 1
+        if (out.dtype != np.float32 or out.ndim != 2 or out.shape[0] != n
+                or not out.flags.c_contiguous
+                or column + width > out.shape[1]):
+            raise ValueError(f"out must be a C-contiguous float32 ({n}, m) "
+                             f"array with room for {width} columns at "
+                             f"{column}")
+        ptr = out.ctypes.data + 4 * column
+        self._check(self._lib.sph_world_read_f32(
+            self._handle(), kind, f, ctypes.c_void_p(ptr), out.shape[1],
+            out.size - column))
         return out
 
     def positions(self, kind: int = FLUID) -> np.ndarray:

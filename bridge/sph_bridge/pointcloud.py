@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import array
 import dataclasses
+import sys
 from typing import Any, Callable
 
 import numpy as np
@@ -109,29 +110,25 @@ def unpack(data) -> np.ndarray:
 
 
 class CloudPacker:
-    """Reads a world's particles into reused buffers and packs them."""
+    """Packs a world's particles into a reused buffer: the library writes
+    each field as float32 straight into its column (sph_world_read_f32),
+    so no per-particle work happens in Python and numpy only views it."""
 
     def __init__(self):
-        self._n = -1
-
-    def _buffers(self, n: int) -> None:
-        if n != self._n:
-            self.pos = np.empty((n, 3))
-            self.vel = np.empty((n, 3))
-            self.rho = np.empty(n)
-            self.p = np.empty(n)
-            self.points = np.empty((n, len(FIELD_NAMES)), dtype="<f4")
-            self._n = n
+        self.points = np.empty((0, len(FIELD_NAMES)), dtype=np.float32)
 
     def from_world(self, world, kind: int = 0) -> np.ndarray:
         """The packed points of a world (kind 0 fluid, 1 boundary) as a
         uint8 array of 24 bytes a point; it is a view of an internal buffer
         that the next call overwrites."""
         n = world.count(kind)
-        self._buffers(n)
-        world.read("position", kind, self.pos)
-        world.read("velocity", kind, self.vel)
-        world.read("density", kind, self.rho)
-        world.read("pressure", kind, self.p)
-        pack(self.pos, self.rho, self.p, self.vel, self.points)
-        return self.points.reshape(-1).view(np.uint8)
+        if self.points.shape[0] != n:
+            self.points = np.empty((n, len(FIELD_NAMES)), dtype=np.float32)
+        pts = self.points
+        world.read_f32("position", pts, 0, kind)
+        world.read_f32("density", pts, 3, kind)
+        world.read_f32("pressure", pts, 4, kind)
+        world.read_f32("speed", pts, 5, kind)
+        if sys.byteorder == "big":  # the cloud is little-endian
+            pts.byteswap(inplace=True)
+        return pts.reshape(-1).view(np.uint8)

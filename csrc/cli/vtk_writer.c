@@ -44,27 +44,19 @@ int vtk_series_init(vtk_series *s, const char *dir)
 void vtk_series_free(vtk_series *s)
 {
     free(s->times);
-    free(s->buf);
     free(s->fbuf);
     memset(s, 0, sizeof *s);
 }
 
 static int reserve(vtk_series *s, int64_t n)
 {
-    double *b;
     float *f;
     if (n <= s->buf_n)
         return 1;
-    b = (double *)malloc((size_t)(3 * n) * sizeof *b);
     f = (float *)malloc((size_t)(3 * n) * sizeof *f);
-    if (!b || !f) {
-        free(b);
-        free(f);
+    if (!f)
         return 0;
-    }
-    free(s->buf);
     free(s->fbuf);
-    s->buf = b;
     s->fbuf = f;
     s->buf_n = n;
     return 1;
@@ -107,11 +99,9 @@ static int write_array(vtk_series *s, FILE *f, sph_world *w, int32_t kind,
     int64_t i, m = n * ARRAYS[k].comps;
     fwrite(&bytes, sizeof bytes, 1, f);
     if (ARRAYS[k].field >= 0) {
-        if (sph_world_read(w, kind, ARRAYS[k].field, s->buf, 3 * s->buf_n) !=
-            SPH_OK)
+        if (sph_world_read_f32(w, kind, ARRAYS[k].field, s->fbuf,
+                               ARRAYS[k].comps, 3 * s->buf_n) != SPH_OK)
             return 0;
-        for (i = 0; i < m; i++)
-            s->fbuf[i] = (float)s->buf[i];
         fwrite(s->fbuf, sizeof(float), (size_t)m, f);
     } else {
         /* id and connectivity are 0..n-1, offsets 1..n (one vertex per

@@ -17,8 +17,7 @@ typedef struct vtk_series {
     int32_t frames;    /* frames written */
     int32_t cap;
     double *times;     /* simulated time of each frame */
-    double *buf;       /* scratch for reads, 3 doubles per particle */
-    float *fbuf;       /* scratch for the float32 arrays */
+    float *fbuf;       /* scratch for the float32 arrays, 3 a particle */
     int64_t buf_n;     /* particles the scratch holds */
 } vtk_series;
 

@@ -1,0 +1,20 @@
+/*
+** eos.h - the state equation (report 2.10): p = k ((rho/rho0)^gamma - 1),
+** gamma = 1 the report's form, Tait's for gamma > 1; negative pressure set
+** to 0 when clamping is on (free surfaces without tension).
+*/
+#ifndef SPH_EOS_H
+#define SPH_EOS_H
+
+#include "world.h"
+
+#include <math.h>
+
+static inline double sph_eos_pressure(const sph_params *p, double rho)
+{
+    double r = rho / p->rho0;
+    double pr = p->k * ((p->gamma == 1.0 ? r : pow(r, p->gamma)) - 1.0);
+    return (p->clamp && pr < 0.0) ? 0.0 : pr;
+}
+
+#endif /* SPH_EOS_H */
