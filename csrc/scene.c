@@ -42,7 +42,8 @@ static const key_spec KEYS[] = {
     {"simulation", "dimension", KT_INTEGER, NULL, 2, 3, 0, 0, "2 or 3", "",
      "Space dimension.", SIM(dimension)},
     {"simulation", "spacing", KT_NUMBER, NULL, 0, INF, 1, 0, "> 0", "m",
-     "Particle spacing dx; the particle mass is rho0 dx^d.", SIM(spacing)},
+     "Particle spacing dx; the particle mass is rho0 dx^d / S, S the "
+     "lattice kernel sum (see above).", SIM(spacing)},
     {"simulation", "smoothing_ratio", KT_NUMBER, "1", 1, 2, 0, 0, "1 to 2",
      "",
      "Smoothing length h over spacing; 1 is the report's h = dx (kernel "
