@@ -16,6 +16,9 @@ class Sink:
 
 
 def make(scene, **kw):
+    """A core on one thread: on a busy machine OpenMP threads that share
+    cores with other work make a step's time unpredictable."""
+    kw.setdefault("threads", 1)
     sink = Sink()
     stamp = iter(range(10**9, 10**12, 10**6))
     core = BridgeCore(BridgeParams(scene_file=str(scene), **kw),
@@ -37,7 +40,9 @@ def test_params_validated(hydro):
 
 
 def test_steps_per_publish_and_boundary_once(hydro):
-    core, sink = make(hydro, steps_per_publish=7, threaded="never")
+    # 1 Hz: a tick may step for a whole second, so all 7 steps happen
+    core, sink = make(hydro, steps_per_publish=7, threaded="never",
+                      publish_rate=1.0)
     for _ in range(3):
         core.tick()
     assert len(sink.clouds) == 3 and len(sink.boundaries) == 1
@@ -52,7 +57,8 @@ def test_steps_per_publish_and_boundary_once(hydro):
 
 
 def test_pause_and_reset(hydro):
-    core, sink = make(hydro, steps_per_publish=5, threaded="never")
+    core, sink = make(hydro, steps_per_publish=5, threaded="never",
+                      publish_rate=1.0)
     core.tick()
     ok, msg = core.set_paused(True)
     assert ok and "paused" in msg
@@ -115,7 +121,8 @@ def test_error_keeps_last_state(hydro, tmp_path):
     scene.write_text(hydro.read_text().replace("adaptive = true",
                                                "adaptive = false")
                      .replace("time_step = 1e-3", "time_step = 1e-2"))
-    core, sink = make(scene, steps_per_publish=100, threaded="never")
+    core, sink = make(scene, steps_per_publish=100, threaded="never",
+                      publish_rate=1.0)
     core.tick()
     assert core.error and "unstable at step" in core.error
     step = core.world.step_count

@@ -9,7 +9,7 @@ import sys
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 SCENES = ROOT / "scenes"
 VSCENES = ROOT / "tests" / "validation" / "scenes"
-DATA = ROOT.parent / "shared" / "data"
+DATA = ROOT / "tests" / "validation" / "data"   # copied from shared/data
 sys.path.insert(0, str(ROOT / "bridge"))
 
 from sph_bridge.binding import BOUNDARY, FLUID, UnstableError, World  # noqa: E402,F401
