@@ -33,8 +33,6 @@ void sph__allocator_init(sph_allocator *a, sph_alloc_fn fn, void *ud)
 {
     a->fn = fn ? fn : default_alloc;
     a->ud = fn ? ud : NULL;
-    a->in_use = 0;
-    a->peak = 0;
 }
 
 void *sph__alloc(sph_allocator *a, size_t bytes)
@@ -56,9 +54,6 @@ void *sph__alloc(sph_allocator *a, size_t bytes)
     h = (block_header *)(void *)(p - sizeof(block_header));
     h->raw = raw;
     h->size = total;
-    a->in_use += (int64_t)total;
-    if (a->in_use > a->peak)
-        a->peak = a->in_use;
     return p;
 }
 
@@ -79,6 +74,5 @@ void sph__free(sph_allocator *a, void *p)
     if (!p)
         return;
     h = (block_header *)(void *)((char *)p - sizeof(block_header));
-    a->in_use -= (int64_t)h->size;
     a->fn(a->ud, h->raw, h->size, 0);
 }

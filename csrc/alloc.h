@@ -11,8 +11,6 @@
 typedef struct sph_allocator {
     sph_alloc_fn fn;
     void *ud;
-    int64_t in_use; /* bytes currently held, headers included */
-    int64_t peak;   /* largest in_use seen */
 } sph_allocator;
 
 /* Sets fn/ud, using malloc/free when fn is NULL. */

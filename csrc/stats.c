@@ -5,11 +5,22 @@
 
 #include <math.h>
 
-int32_t sph__stats_reduce(sph_world *w)
+int32_t sph__stats_stray(const sph_world *w)
+{
+    int32_t b, bad = -1;
+    for (b = 0; b < w->nblocks; b++) {
+        double x = w->partial[(size_t)b * RED_COUNT + RED_BAD];
+        if (x >= 0 && (bad < 0 || (int32_t)x < bad))
+            bad = (int32_t)x;
+    }
+    return bad;
+}
+
+void sph__stats_reduce(sph_world *w)
 {
     const double *part = w->partial;
     double sum[RED_COUNT];
-    int32_t b, q, bad = -1;
+    int32_t b, q;
     sph_stats *s = &w->stats;
 
     for (q = 0; q < RED_COUNT; q++)
@@ -31,8 +42,6 @@ int32_t sph__stats_reduce(sph_world *w)
                     sum[q] = x;
                 break;
             case RED_BAD:
-                if (x >= 0 && (bad < 0 || (int32_t)x < bad))
-                    bad = (int32_t)x;
                 break;
             default:
                 sum[q] += x;
@@ -61,5 +70,4 @@ int32_t sph__stats_reduce(sph_world *w)
     s->wall_force[2] = sum[RED_WALL_Z];
     w->v2_max = sum[RED_V2_MAX];
     w->a2_max = sum[RED_A2_MAX];
-    return bad;
 }

@@ -507,10 +507,12 @@ int32_t sph_world_step(sph_world *w)
     w->time += dt;
     w->step++;
     w->dt_last = dt;
-    bad = sph__stats_reduce(w);
+    bad = sph__stats_stray(w);
     t2 = now_s();
-    if (bad >= 0)
+    if (bad >= 0) {
+        sph__stats_reduce(w); /* the state reached, densities of before */
         return report_stray(w, bad);
+    }
     bin_fluid(w);
     t3 = now_s();
     sph__density(w);
