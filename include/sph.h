@@ -230,7 +230,8 @@ SPH_API int32_t sph_world_timings(const sph_world *w, sph_timings *out,
 
 /* Threads used by sph_world_step, >= 1; 0 = OpenMP default. */
 SPH_API int32_t sph_world_set_threads(sph_world *w, int32_t threads);
-/* The thread count steps will use (the resolved default when 0 was set). */
+/* The thread count steps will use (the resolved default when 0 was set;
+** always 1 in a serial build). */
 SPH_API int32_t sph_world_threads(const sph_world *w);
 
 /*

@@ -246,7 +246,11 @@ static uint64_t run_hash(const char *scene, int threads, int steps)
     sph_world *w = make_world(scene, NULL, 0, threads);
     uint64_t h;
     int i;
+#ifdef _OPENMP
     assert_int_equal(sph_world_threads(w), threads);
+#else
+    assert_int_equal(sph_world_threads(w), 1); /* make OPENMP=0 */
+#endif
     for (i = 0; i < steps; i++)
         assert_int_equal(sph_world_step(w), SPH_OK);
     h = state_hash(w);
