@@ -214,7 +214,7 @@ typedef struct run {
     stats_csv csv;
     double end_time, frame_interval, next_frame;
     int64_t stats_interval;
-    int last_frame_step; /* step of the newest frame, -1 if none */
+    int64_t last_frame_step; /* step of the newest frame, -1 if none */
     int64_t last_row_step;
 } run;
 
@@ -222,7 +222,7 @@ static int write_frame(run *r)
 {
     if (!vtk_write_frame(&r->vtk, r->w))
         return 0;
-    r->last_frame_step = (int)sph_world_step_count(r->w);
+    r->last_frame_step = sph_world_step_count(r->w);
     return 1;
 }
 

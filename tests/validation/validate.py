@@ -65,11 +65,15 @@ def main(argv=None) -> int:
         "| case | figure | value | threshold | verdict |",
         "|---|---|---|---|---|",
     ]
+    def cell(text: str) -> str:
+        return text.replace("|", "\\|")  # |x| inside a table cell
+
     for s in sections:
         for r in s.results:
             verdict = {True: "PASS", False: "**FAIL**", None: "info"}[r.passed]
-            lines.append(f"| {r.case} | {r.figure} | {r.fmt.format(r.value)} "
-                         f"| {r.threshold} | {verdict} |")
+            lines.append(f"| {r.case} | {cell(r.figure)} | "
+                         f"{r.fmt.format(r.value)} | {cell(r.threshold)} | "
+                         f"{verdict} |")
     for s in sections:
         lines += ["", f"## {s.title}", "", s.text.strip(), ""]
         lines += [f"![{p}]({p})" for p in s.plots]
