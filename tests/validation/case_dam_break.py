@@ -135,20 +135,35 @@ def case(out, quick: bool, threads: int = 0) -> Section:
         s, _, r, _ = metrics(*runs[res], Te, Ze)
         results.append(Result("dam_break", f"a/h={res}: speed, RMS (extra)",
                               s, f"RMS {r:.3f}", None))
-    # what moves the figures: the fluid's viscosity and wall friction
+    # what moves the figures: the fluid's viscosity and wall friction; and
+    # what does not: the solver's modelling choices
     sens = []
+    choice_rms = [metrics(*runs[80], Te, Ze)[2]] if 80 in runs else []
     if not quick:
-        for label, extra in [("nu = 1e-4", ["fluid.viscosity=1e-4"]),
-                             ("nu = 1e-3", ["fluid.viscosity=1e-3"]),
-                             ("nu_b = 3e-5", ["fluid.boundary_viscosity=3e-5"])]:
+        for label, extra in [
+                ("nu = 1e-4", ["fluid.viscosity=1e-4"]),
+                ("nu = 1e-3", ["fluid.viscosity=1e-3"]),
+                ("nu_b = 3e-5", ["fluid.boundary_viscosity=3e-5"]),
+                # modelling choices at the same physical parameters
+                ("h = 1.1 dx", ["simulation.smoothing_ratio=1.1"]),
+                ("Tait gamma = 7", ["fluid.exponent=7"]),
+                ("conservative walls", ["fluid.boundary_pressure="
+                                        "conservative", "container.layers=3"]),
+                ("negative p kept", ["fluid.clamp_negative_pressure=false"])]:
             T, Z, w = run(80, threads, extra)
             w.close()
             s, _, r, _ = metrics(T, Z, Te, Ze)
             sens.append(f"| {label} | {s:.3f} | {r:.3f} |")
+            if not label.startswith("nu"):
+                choice_rms.append(r)
             results.append(Result("dam_break", f"a/h=80, {label}: speed, RMS "
                                   "(extra)", s, f"RMS {r:.3f}", None))
     sens_table = ("\n| a/h = 80, changed from the scene | front speed | RMS |\n"
                   "|---|---|---|\n" + "\n".join(sens) + "\n") if sens else ""
+    choices = "" if not sens else f"""
+The modelling choices of the solver (smoothing length, state equation,
+wall pressure, pressure clamping) leave the RMS error at a/h = 80 between
+{min(choice_rms):.3f} and {max(choice_rms):.3f} at the same physical parameters."""
     text = f"""Column a = {A} m wide and 2a high (`scenes/dam_break_2d.ini`:
 nu = 3e-4 m^2/s, free-slip walls, c = 25 m/s) at a/h = {resolutions}.
 Front: the largest x among fluid particles with at least {NEIGHBOURS}
@@ -162,11 +177,12 @@ settled fluid at a/h = 20 over the initial a x 2a.
 The front converges with resolution. It matches the first experimental
 point (T = 0.41) and the experiment's speed after T ~ 2, but runs ahead in
 between (0.8 < T < 2), the phase in which Martin & Moyce's gate was still
-opening. The scene's viscosity nu = 3e-4 m^2/s was chosen as an artificial
-viscosity (Monaghan alpha ~ 0.1) before any comparison; the table shows how
-a more or less viscous fluid, or wall friction, would move the figures, so
-the reader can see that passing the RMS criterion would be a matter of
-tuning the viscosity, which this validation does not do.
+opening (the best-fit shift above absorbs it). The scene's viscosity
+nu = 3e-4 m^2/s was chosen as an artificial viscosity (Monaghan
+alpha = 8 nu / (h c) ~ 0.07 at a/h = 40) before any comparison. The table
+shows how a more or less viscous fluid, or wall friction, would move the
+figures, so the reader can see that passing the RMS criterion would be a
+matter of tuning the viscosity, which this validation does not do.{choices}
 {sens_table}"""
     return Section("1. Dam break (Martin & Moyce 1952)", results, text,
                    ["dam_break_front.png", "dam_break_final.png"])

@@ -8,7 +8,7 @@ figure fails.
         [--threads N]
 
 --quick runs coarser resolutions and shorter times with the same pass
-criteria (for CI); the full run takes about 15 minutes on 2 cores.
+criteria (for CI); the full run takes about 8 minutes on 2 cores.
 """
 
 from __future__ import annotations
