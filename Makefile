@@ -41,14 +41,6 @@ HEADERS := include/sph.h $(wildcard csrc/*.h) $(wildcard csrc/cli/*.h)
 TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 
-# ---- benchmark -----------------------------------------------------------
-
-$(BUILD)/bench: csrc/bench/bench.c $(BUILD)/libsph.a include/sph.h
-	$(CC) $(ALLFLAGS) -o $@ $< $(BUILD)/libsph.a $(LDLIBS)
-
-bench: $(BUILD)/bench
-	./$(BUILD)/bench --csv $(BUILD)/bench.csv $(BENCH_ARGS)
-
 .PHONY: bench-bridge scene-docs all test test-c test-python asan bench validate clean cmocka venv
 
 all: $(SPH_BIN) $(BUILD)/libsph.a $(BUILD)/libsph.so
@@ -66,6 +58,14 @@ $(BUILD)/libsph.so: $(LIB_OBJ)
 
 $(SPH_BIN): $(CLI_OBJ) $(BUILD)/libsph.a
 	$(CC) $(ALLFLAGS) -o $@ $(CLI_OBJ) $(BUILD)/libsph.a $(LDLIBS)
+
+# ---- benchmark -----------------------------------------------------------
+
+$(BUILD)/bench: csrc/bench/bench.c $(BUILD)/libsph.a include/sph.h
+	$(CC) $(ALLFLAGS) -o $@ $< $(BUILD)/libsph.a $(LDLIBS)
+
+bench: $(BUILD)/bench
+	./$(BUILD)/bench --csv $(BUILD)/bench.csv $(BENCH_ARGS)
 
 # ---- tests -----------------------------------------------------------------
 
