@@ -283,6 +283,12 @@ static void test_cli_summary(void **state)
     assert_true(contains("out.txt", "particle-steps/s"));
     assert_true(contains("out.txt", "1 fluid"));
     assert_true(contains("out.txt", "density"));
+    /* stderr is a file here: one progress line per tenth of the 5 steps
+    ** (each step is two tenths), ending at 100 % */
+    assert_true(contains("err.txt", " 20%  t "));
+    assert_true(contains("err.txt", " 60%  t "));
+    assert_true(contains("err.txt", "100%  t "));
+    assert_true(contains("err.txt", "step 5 "));
 }
 
 int main(void)

@@ -1,5 +1,5 @@
 /*
-** progress.c - the terminal progress bar.
+** progress.c - the progress bar on a terminal, progress lines elsewhere.
 */
 #define _POSIX_C_SOURCE 200809L
 
@@ -11,7 +11,9 @@
 
 void progress_init(progress *p, FILE *out, int enabled, double now)
 {
-    p->out = (enabled && isatty(fileno(out))) ? out : NULL;
+    p->out = enabled ? out : NULL;
+    p->terminal = enabled && isatty(fileno(out));
+    p->next_tenth = 1;
     p->start_wall = now;
     p->last_draw = -1.0;
     p->drawn = 0;
@@ -32,10 +34,22 @@ void progress_update(progress *p, double now, double fraction,
     char bar[BAR_WIDTH + 1], eta[32];
     double elapsed = now - p->start_wall;
     int i, filled;
-    if (!p->out || (p->last_draw >= 0 && now - p->last_draw < 0.1))
+    if (!p->out)
+        return;
+    fraction = fraction < 0 ? 0 : fraction > 1 ? 1 : fraction;
+    if (!p->terminal) {
+        if (fraction * 10 < p->next_tenth)
+            return;
+        p->next_tenth = (int)(fraction * 10) + 1;
+        fprintf(p->out, "%3d%%  t %.4g/%.4g s  step %lld  %.0f steps/s\n",
+                (int)(100 * fraction + 1e-9), sim_time, end_time,
+                (long long)steps, elapsed > 0 ? steps / elapsed : 0.0);
+        fflush(p->out);
+        return;
+    }
+    if (p->last_draw >= 0 && now - p->last_draw < 0.1)
         return;
     p->last_draw = now;
-    fraction = fraction < 0 ? 0 : fraction > 1 ? 1 : fraction;
     filled = (int)(fraction * BAR_WIDTH);
     for (i = 0; i < BAR_WIDTH; i++)
         bar[i] = i < filled ? '#' : '.';
@@ -54,7 +68,7 @@ void progress_update(progress *p, double now, double fraction,
 
 void progress_done(progress *p)
 {
-    if (p->out && p->drawn) {
+    if (p->out && p->terminal && p->drawn) {
         fprintf(p->out, "\r%*s\r", 90, "");
         fflush(p->out);
     }

@@ -1,6 +1,8 @@
 /*
 ** progress.h - a one-line progress bar on a terminal: simulated time,
-** steps per second and the time left.
+** steps per second and the time left. Redirected to a file or a pipe, it
+** writes one plain line at each tenth of the run instead, so logs of long
+** runs show how far they got.
 */
 #ifndef SPH_CLI_PROGRESS_H
 #define SPH_CLI_PROGRESS_H
@@ -10,12 +12,14 @@
 
 typedef struct progress {
     FILE *out;         /* NULL: off */
+    int terminal;      /* redraw one line (1) or append lines (0) */
+    int next_tenth;    /* lines: the next tenth of the run to report */
     double start_wall; /* s */
     double last_draw;  /* s */
     int drawn;
 } progress;
 
-/* Draws on out only when it is a terminal and enabled is set. */
+/* Draws on out when enabled is set: a bar on a terminal, else lines. */
 void progress_init(progress *p, FILE *out, int enabled, double now);
 /* fraction in [0, 1]; redraws at most ten times a second. */
 void progress_update(progress *p, double now, double fraction,
