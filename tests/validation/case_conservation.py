@@ -122,6 +122,8 @@ a softer wall, so the scene uses 3 layers. The control, two blocks
 colliding in a box periodic in x and y without walls, changes its energy by
 {rel['ctrl'] * 100:+.2f} %: the fluid-fluid terms and the symplectic Euler
 step keep energy. The shipped scenes keep the report's mirrored pressure
-(with their viscosity the pumping is damped).
+(with their viscosity the pumping is damped), except the 1-million-particle
+dam break: there, along a 2 m wall at low dissipation, the mirrored wall
+made a 12 m/s jet within 0.02 s, so it uses the conservative wall.
 """
     return Section("4. Conservation", results, text, ["conservation_energy.png"])
