@@ -136,28 +136,26 @@ def case(out, quick: bool, threads: int = 0) -> Section:
         results.append(Result("dam_break", f"a/h={res}: speed, RMS (extra)",
                               s, f"RMS {r:.3f}", None))
     # what moves the figures: the fluid's viscosity and wall friction; and
-    # what does not: the solver's modelling choices
+    # what does not: the solver's modelling choices (same physical parameters)
+    physical = [("nu = 1e-4", ["fluid.viscosity=1e-4"]),
+                ("nu = 1e-3", ["fluid.viscosity=1e-3"]),
+                ("nu_b = 3e-5", ["fluid.boundary_viscosity=3e-5"])]
+    modelling = [("h = 1.1 dx", ["simulation.smoothing_ratio=1.1"]),
+                 ("Tait gamma = 7", ["fluid.exponent=7"]),
+                 ("conservative walls", ["fluid.boundary_pressure="
+                                         "conservative", "container.layers=3"]),
+                 ("negative p kept", ["fluid.clamp_negative_pressure=false"])]
     sens = []
     choice_rms = [metrics(*runs[80], Te, Ze)[2]] if 80 in runs else []
-    if not quick:
-        for label, extra in [
-                ("nu = 1e-4", ["fluid.viscosity=1e-4"]),
-                ("nu = 1e-3", ["fluid.viscosity=1e-3"]),
-                ("nu_b = 3e-5", ["fluid.boundary_viscosity=3e-5"]),
-                # modelling choices at the same physical parameters
-                ("h = 1.1 dx", ["simulation.smoothing_ratio=1.1"]),
-                ("Tait gamma = 7", ["fluid.exponent=7"]),
-                ("conservative walls", ["fluid.boundary_pressure="
-                                        "conservative", "container.layers=3"]),
-                ("negative p kept", ["fluid.clamp_negative_pressure=false"])]:
-            T, Z, w = run(80, threads, extra)
-            w.close()
-            s, _, r, _ = metrics(T, Z, Te, Ze)
-            sens.append(f"| {label} | {s:.3f} | {r:.3f} |")
-            if not label.startswith("nu"):
-                choice_rms.append(r)
-            results.append(Result("dam_break", f"a/h=80, {label}: speed, RMS "
-                                  "(extra)", s, f"RMS {r:.3f}", None))
+    for label, extra in ([] if quick else physical + modelling):
+        T, Z, w = run(80, threads, extra)
+        w.close()
+        s, _, r, _ = metrics(T, Z, Te, Ze)
+        sens.append(f"| {label} | {s:.3f} | {r:.3f} |")
+        if (label, extra) in modelling:
+            choice_rms.append(r)
+        results.append(Result("dam_break", f"a/h=80, {label}: speed, RMS "
+                              "(extra)", s, f"RMS {r:.3f}", None))
     sens_table = ("\n| a/h = 80, changed from the scene | front speed | RMS |\n"
                   "|---|---|---|\n" + "\n".join(sens) + "\n") if sens else ""
     choices = "" if not sens else f"""
