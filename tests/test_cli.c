@@ -215,6 +215,38 @@ static void test_cli_run_outputs(void **state)
     free(csv);
 }
 
+/* A shorter run into the directory of a longer one leaves none of the
+** longer run's frames, and no file the CLI does not write. */
+static void test_cli_reused_out_dir(void **state)
+{
+    char args[600], path[512], *pvd;
+    (void)state;
+    snprintf(args, sizeof args,
+             "scenes/slabs_2d.ini --steps 40 --quiet "
+             "--set output.frame_interval=0.002 --out %s/again", g_tmp);
+    assert_int_equal(run(args), 0);
+    assert_true(exists("again/fluid_000004.vtp"));
+    write_scene("again/notes.txt", "mine\n");
+    write_scene("again/fluid_old.vtp", "mine\n");
+    /* 10 steps of 2e-4 s = 2e-3 s: frames at 0 and 2 ms */
+    snprintf(args, sizeof args,
+             "scenes/slabs_2d.ini --steps 10 --quiet "
+             "--set output.frame_interval=0.002 --set output.boundary=0 "
+             "--out %s/again", g_tmp);
+    assert_int_equal(run(args), 0);
+    assert_true(exists("again/fluid_000001.vtp"));
+    assert_false(exists("again/fluid_000002.vtp"));
+    assert_false(exists("again/fluid_000004.vtp"));
+    assert_false(exists("again/boundary.vtp"));
+    assert_true(exists("again/notes.txt"));
+    assert_true(exists("again/fluid_old.vtp"));
+    snprintf(path, sizeof path, "%s/again/particles.pvd", g_tmp);
+    pvd = slurp(path, NULL);
+    assert_null(strstr(pvd, "fluid_000002.vtp"));
+    assert_null(strstr(pvd, "boundary.vtp"));
+    free(pvd);
+}
+
 static void test_cli_thread_identity(void **state)
 {
     char args[600], p1[512], p2[512], *a, *b;
@@ -298,6 +330,7 @@ int main(void)
         cmocka_unit_test(test_cli_keys_documented),
         cmocka_unit_test(test_cli_bad_arguments),
         cmocka_unit_test(test_cli_run_outputs),
+        cmocka_unit_test(test_cli_reused_out_dir),
         cmocka_unit_test(test_cli_thread_identity),
         cmocka_unit_test(test_cli_unstable),
         cmocka_unit_test(test_cli_io_failure),

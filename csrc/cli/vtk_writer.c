@@ -3,9 +3,13 @@
 ** formats, "XML File Formats": header_type UInt64, each array preceded by
 ** its byte count). Values are written as float32 to keep frames small.
 */
+#define _POSIX_C_SOURCE 200809L
+
 #include "vtk_writer.h"
 #include "atomic_file.h"
 
+#include <dirent.h>
+#include <errno.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -34,11 +38,49 @@ static int little_endian(void)
     return b == 1;
 }
 
+/* A file this writer names: fluid_ and six or more digits .vtp, or
+   boundary.vtp. */
+static int own_file(const char *name)
+{
+    size_t i = 6, n = strlen(name);
+    if (strcmp(name, "boundary.vtp") == 0)
+        return 1;
+    if (n < 16 || strncmp(name, "fluid_", 6) != 0 ||
+        strcmp(name + n - 4, ".vtp") != 0)
+        return 0;
+    for (; i < n - 4; i++)
+        if (name[i] < '0' || name[i] > '9')
+            return 0;
+    return 1;
+}
+
+/* Frames of an earlier run in dir would sit beside this run's (a longer
+   run leaves fluid_ files past this run's last): remove them, and nothing
+   this writer does not name. */
+static int remove_earlier_frames(const char *dir)
+{
+    char path[1100];
+    struct dirent *e;
+    int ok = 1;
+    DIR *d = opendir(dir);
+    if (!d)
+        return 0;
+    while ((e = readdir(d)) != NULL) {
+        if (!own_file(e->d_name))
+            continue;
+        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+        if (remove(path) != 0 && errno != ENOENT)
+            ok = 0;
+    }
+    closedir(d);
+    return ok;
+}
+
 int vtk_series_init(vtk_series *s, const char *dir)
 {
     memset(s, 0, sizeof *s);
     snprintf(s->dir, sizeof s->dir, "%s", dir);
-    return 1;
+    return remove_earlier_frames(dir);
 }
 
 void vtk_series_free(vtk_series *s)

@@ -21,7 +21,9 @@ typedef struct vtk_series {
     int64_t buf_n;     /* particles the scratch holds */
 } vtk_series;
 
-/* Prepares a series in dir (which exists). Returns 0 when out of memory. */
+/* Prepares a series in dir (which exists) and removes the frames and
+** boundary.vtp of an earlier run there, no other file. Returns 0 on an I/O
+** error (errno set). */
 int vtk_series_init(vtk_series *s, const char *dir);
 void vtk_series_free(vtk_series *s);
 /* Writes boundary.vtp. Returns 0 on an I/O error (errno set). */
