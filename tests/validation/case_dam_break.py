@@ -19,6 +19,7 @@ A = 0.05715               # column width [m]
 T_END = 3.5               # last T sampled
 DT_SAMPLE = 0.05          # T between samples
 NEIGHBOURS = 3            # the front particle needs this many within 2 dx
+NEIGHBOURS_STRICT = 10    # a stricter front, to show the definition's weight
 
 
 def experiment():
@@ -29,20 +30,21 @@ def experiment():
     return d[:, 0], d[:, 1]
 
 
-def front_x(x: np.ndarray, dx: float) -> float:
-    """Largest x of a particle with NEIGHBOURS others within 2 dx."""
+def front_x(x: np.ndarray, dx: float, neighbours: int = NEIGHBOURS) -> float:
+    """Largest x of a particle with `neighbours` others within 2 dx."""
     order = np.argsort(-x[:, 0])
     r2 = (2 * dx) ** 2
     for i in order:
         near = np.abs(x[:, 0] - x[i, 0]) < 2 * dx
         d2 = np.sum((x[near, :2] - x[i, :2]) ** 2, axis=1)
-        if np.count_nonzero(d2 < r2) - 1 >= NEIGHBOURS:
+        if np.count_nonzero(d2 < r2) - 1 >= neighbours:
             return float(x[i, 0])
     return float("nan")
 
 
-def run(res: int, threads: int = 0, extra=()):
-    """T, Z samples of one resolution, and the world at the end."""
+def run(res: int, threads: int = 0, extra=(), strict=None):
+    """T, Z samples of one resolution, and the world at the end; the front
+    with NEIGHBOURS_STRICT neighbours is appended to the list strict."""
     dx = A / res
     t_of = np.sqrt(A / (2 * G))
     w = World(SCENES / "dam_break_2d.ini",
@@ -53,7 +55,10 @@ def run(res: int, threads: int = 0, extra=()):
     for T in np.arange(0.0, T_END + 1e-9, DT_SAMPLE):
         w.run_until(T * t_of)
         Ts.append(w.time / t_of)
-        Zs.append(front_x(w.positions(), dx) / A)
+        x = w.positions()
+        Zs.append(front_x(x, dx) / A)
+        if strict is not None:
+            strict.append(front_x(x, dx, NEIGHBOURS_STRICT) / A)
     return np.array(Ts), np.array(Zs), w
 
 
@@ -93,9 +98,10 @@ def metrics(T, Z, Te, Ze):
 def case(out, quick: bool, threads: int = 0) -> Section:
     resolutions = [20, 40] if quick else [40, 80, 160]
     Te, Ze = experiment()
-    runs = {}
+    runs, strict = {}, {}
     for res in resolutions:
-        T, Z, w = run(res, threads)
+        strict[res] = []
+        T, Z, w = run(res, threads, strict=strict[res])
         runs[res] = (T, Z)
         if res == resolutions[-1]:
             from sph_bridge.render import render_world
@@ -104,6 +110,8 @@ def case(out, quick: bool, threads: int = 0) -> Section:
         w.close()
     fine = resolutions[-1]
     speed, espeed, rms, (shift, rms_shift) = metrics(*runs[fine], Te, Ze)
+    strict_rms = {res: metrics(runs[res][0], np.array(strict[res]),
+                               Te, Ze)[2] for res in resolutions}
     area = area_kept(20, 2.0 if quick else 4.0, threads)
 
     p = plt()
@@ -131,6 +139,10 @@ def case(out, quick: bool, threads: int = 0) -> Section:
         Result("dam_break", "best-fit time shift dT (extra)", shift,
                f"RMS then {rms_shift:.3f}", None),
     ]
+    results += [Result("dam_break", f"a/h={res}, front with >= "
+                       f"{NEIGHBOURS_STRICT} neighbours: RMS (extra)",
+                       strict_rms[res], "front definition", None)
+                for res in resolutions]
     for res in resolutions[:-1]:
         s, _, r, _ = metrics(*runs[res], Te, Ze)
         results.append(Result("dam_break", f"a/h={res}: speed, RMS (extra)",
@@ -166,7 +178,12 @@ wall pressure, pressure clamping) leave the RMS error at a/h = 80 between
 nu = 3e-4 m^2/s, free-slip walls, c = 25 m/s) at a/h = {resolutions}.
 Front: the largest x among fluid particles with at least {NEIGHBOURS}
 others within 2 spacings (the kernel support), sampled every
-dT = {DT_SAMPLE}. The front speed is fitted over 1.4 <= T <= 3.3 (the
+dT = {DT_SAMPLE}. The lines "front with >= {NEIGHBOURS_STRICT} neighbours"
+give the RMS error for a stricter front, which discounts the thin tongue
+at the tip. The criterion is judged with the "few neighbours" front, fixed
+before any comparison; the stricter one would lower the error, most at
+coarse resolution, where the tongue is only a few particles thick.
+The front speed is fitted over 1.4 <= T <= 3.3 (the
 experiment's over the same window: {espeed:.3f}); the RMS relative error is
 taken at the {int(np.sum(Te <= 3.35))} experimental points with T <= 3.3,
 without a time shift. The area kept is sum m / max(rho, rho0) of the
