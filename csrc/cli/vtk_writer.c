@@ -13,6 +13,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* The files of a series: FRAME_PREFIX, the frame number in six or more
+   digits, ".vtp"; the boundary in BOUNDARY_NAME. */
+#define FRAME_PREFIX "fluid_"
+#define BOUNDARY_NAME "boundary.vtp"
+
 enum { ARRAY_DENSITY, ARRAY_PRESSURE, ARRAY_VOLUME, ARRAY_VELOCITY, ARRAY_ID,
        ARRAY_POINTS, ARRAY_CONNECTIVITY, ARRAY_OFFSETS, ARRAY_COUNT };
 
@@ -38,14 +43,14 @@ static int little_endian(void)
     return b == 1;
 }
 
-/* A file this writer names: fluid_ and six or more digits .vtp, or
-   boundary.vtp. */
+/* A file this writer names (FRAME_PREFIX, BOUNDARY_NAME). */
 static int own_file(const char *name)
 {
-    size_t i = 6, n = strlen(name);
-    if (strcmp(name, "boundary.vtp") == 0)
+    const size_t p = sizeof FRAME_PREFIX - 1;
+    size_t i = p, n = strlen(name);
+    if (strcmp(name, BOUNDARY_NAME) == 0)
         return 1;
-    if (n < 16 || strncmp(name, "fluid_", 6) != 0 ||
+    if (n < p + 10 || strncmp(name, FRAME_PREFIX, p) != 0 ||
         strcmp(name + n - 4, ".vtp") != 0)
         return 0;
     for (; i < n - 4; i++)
@@ -188,10 +193,11 @@ static int write_pvd(const vtk_series *s)
             little_endian() ? "LittleEndian" : "BigEndian");
     for (i = 0; i < s->frames; i++) {
         fprintf(af.f, "    <DataSet timestep=\"%.9g\" part=\"0\" "
-                      "file=\"fluid_%06d.vtp\"/>\n", s->times[i], (int)i);
+                      "file=\"" FRAME_PREFIX "%06d.vtp\"/>\n",
+                s->times[i], (int)i);
         if (s->boundary)
             fprintf(af.f, "    <DataSet timestep=\"%.9g\" part=\"1\" "
-                          "file=\"boundary.vtp\"/>\n", s->times[i]);
+                          "file=\"" BOUNDARY_NAME "\"/>\n", s->times[i]);
     }
     fprintf(af.f, "  </Collection>\n</VTKFile>\n");
     return atomic_commit(&af);
@@ -200,7 +206,7 @@ static int write_pvd(const vtk_series *s)
 int vtk_write_boundary(vtk_series *s, sph_world *w)
 {
     char path[1100];
-    snprintf(path, sizeof path, "%s/boundary.vtp", s->dir);
+    snprintf(path, sizeof path, "%s/" BOUNDARY_NAME, s->dir);
     if (!write_vtp(s, path, w, SPH_BOUNDARY))
         return 0;
     s->boundary = 1;
@@ -218,7 +224,8 @@ int vtk_write_frame(vtk_series *s, sph_world *w)
         s->times = t;
         s->cap = cap;
     }
-    snprintf(path, sizeof path, "%s/fluid_%06d.vtp", s->dir, (int)s->frames);
+    snprintf(path, sizeof path, "%s/" FRAME_PREFIX "%06d.vtp", s->dir,
+             (int)s->frames);
     if (!write_vtp(s, path, w, SPH_FLUID))
         return 0;
     s->times[s->frames++] = sph_world_time(w);
