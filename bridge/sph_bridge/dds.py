@@ -93,16 +93,19 @@ def cloud_sample(data, stamp_ns: int, frame_id: str) -> PointCloud2_:
 
 
 class DdsPublisher:
-    """A DDS writer of PointCloud2 on a ROS topic, keep-last 1."""
+    """A DDS writer of PointCloud2 on a ROS topic, keep-last `depth`
+    (1: a late reader gets the newest cloud; a reliable writer keeps the
+    last `depth` clouds for resending lost fragments)."""
 
     def __init__(self, topic: str = "/sph/particles", reliable: bool = True,
-                 domain_id: int = 0, transient_local: bool = False):
+                 domain_id: int = 0, transient_local: bool = False,
+                 depth: int = 1):
         from cyclonedds.core import Policy, Qos
         from cyclonedds.domain import DomainParticipant
         from cyclonedds.pub import DataWriter
         from cyclonedds.topic import Topic
         self.participant = DomainParticipant(domain_id)
-        policies = [Policy.History.KeepLast(1),
+        policies = [Policy.History.KeepLast(depth),
                     Policy.Reliability.Reliable(1_000_000_000) if reliable
                     else Policy.Reliability.BestEffort,
                     Policy.Durability.TransientLocal if transient_local

@@ -1,6 +1,11 @@
 """A second process for test_dds.py: subscribes to rt/<topic> as a ROS 2
 node on Cyclone DDS would, takes N samples and prints a JSON summary of
-them (field names, sizes, stamps, decoded points)."""
+them (field names, sizes, stamps, decoded points).
+
+Discovery is two-sided: the writer can match this reader before this reader
+matches the writer, and a sample sent in between is dropped here. So the
+process says "ready" once its reader exists, and "matched" once the reader
+sees a writer; the test publishes only after both."""
 
 import json
 import sys
@@ -23,7 +28,13 @@ def main():
                         Qos(Policy.Reliability.Reliable(1_000_000_000),
                             Policy.History.KeepAll))
     print(json.dumps({"ready": True}), flush=True)
-    got, deadline = [], time.monotonic() + timeout
+    deadline = time.monotonic() + timeout
+    while not reader.get_matched_publications() and \
+            time.monotonic() < deadline:
+        time.sleep(0.01)
+    print(json.dumps({"matched": len(reader.get_matched_publications())}),
+          flush=True)
+    got = []
     while len(got) < n and time.monotonic() < deadline:
         for s in reader.take(N=n):
             pts = np.frombuffer(s.data, dtype=POINT_DTYPE)

@@ -80,17 +80,24 @@ def test_pause_and_reset(hydro):
 
 
 def test_realtime_factor(hydro):
-    """Simulated time follows realtime_factor x wall time."""
+    """Simulated time follows realtime_factor x wall time: after a tick
+    that began at wall time t (from the core's start), it is 0.05 t to
+    within one step. The core starts between t_before and t_made, and the
+    last tick begins between `before` and `after`, so the bounds hold on a
+    loaded machine too."""
+    t_before = time.monotonic()
     core, sink = make(hydro, realtime_factor=0.05, threaded="never")
-    t0 = time.monotonic()
-    while time.monotonic() - t0 < 0.6:
+    t_made = time.monotonic()
+    while True:
+        before = time.monotonic()
         core.tick()
+        after = time.monotonic()
+        if after - t_made >= 0.6:
+            break
         time.sleep(0.01)
-    wall = time.monotonic() - t0
     sim = core.world.time
-    # within a step and the last sleep of 0.05 x wall
     dt = core.world.stats().dt
-    assert 0.05 * (wall - 0.05) - dt <= sim <= 0.05 * wall + dt
+    assert 0.05 * (before - t_made) - dt <= sim <= 0.05 * (after - t_before) + dt
     core.stop()
 
 

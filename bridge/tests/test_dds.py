@@ -39,11 +39,12 @@ def test_subscriber_in_second_process(hydro, loopback_dds):
             "dds_subscriber.py")), "/sph/test", str(n), "20"],
         stdout=subprocess.PIPE, text=True, env=loopback_dds)
     assert json.loads(sub.stdout.readline())["ready"]
-    pub = dds.DdsPublisher("/sph/test")
+    pub = dds.DdsPublisher("/sph/test", depth=n)  # all n kept for resending
     deadline = time.monotonic() + 10
     while pub.matched() == 0 and time.monotonic() < deadline:
         time.sleep(0.05)
     assert pub.matched() == 1
+    assert json.loads(sub.stdout.readline())["matched"] == 1
     with World(hydro) as w:
         packer = CloudPacker()
         sent = []
