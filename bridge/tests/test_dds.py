@@ -3,6 +3,7 @@ to rosbags' ROS 2 serialisation, and a subscriber in a second process on
 loopback receives N messages with the right fields and values."""
 
 import json
+import os
 import pathlib
 import subprocess
 import sys
@@ -34,12 +35,13 @@ def test_cdr_matches_ros(hydro):
 
 def test_subscriber_in_second_process(hydro, loopback_dds):
     n = 5
+    topic = f"/sph/test_{os.getpid()}"   # apart from a concurrent run's
     sub = subprocess.Popen(
         [sys.executable, str(pathlib.Path(__file__).with_name(
-            "dds_subscriber.py")), "/sph/test", str(n), "20"],
+            "dds_subscriber.py")), topic, str(n), "20"],
         stdout=subprocess.PIPE, text=True, env=loopback_dds)
     assert json.loads(sub.stdout.readline())["ready"]
-    pub = dds.DdsPublisher("/sph/test", depth=n)  # all n kept for resending
+    pub = dds.DdsPublisher(topic, depth=n)  # all n kept for resending
     deadline = time.monotonic() + 10
     while pub.matched() == 0 and time.monotonic() < deadline:
         time.sleep(0.05)
