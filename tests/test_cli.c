@@ -52,12 +52,18 @@ static char *slurp(const char *path, size_t *len)
     return buf;
 }
 
+/* slurp of rel, a path inside the test's temporary directory. */
+static char *slurp_out(const char *rel, size_t *len)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s", g_tmp, rel);
+    return slurp(path, len);
+}
+
 static int contains(const char *file, const char *text)
 {
-    char path[512], *s;
+    char *s = slurp_out(file, NULL);
     int found;
-    snprintf(path, sizeof path, "%s/%s", g_tmp, file);
-    s = slurp(path, NULL);
     found = s && strstr(s, text) != NULL;
     if (!found)
         print_error("%s lacks '%s': %s\n", file, text, s ? s : "(none)");
@@ -113,12 +119,11 @@ static void test_cli_info(void **state)
 /* scenes/README.md carries the key table exactly as --keys prints it. */
 static void test_cli_keys_documented(void **state)
 {
-    char path[512], *doc, *keys, *line, *save = NULL;
+    char *doc, *keys, *line, *save = NULL;
     int rows = 0;
     (void)state;
     assert_int_equal(run("--keys"), 0);
-    snprintf(path, sizeof path, "%s/out.txt", g_tmp);
-    keys = slurp(path, NULL);
+    keys = slurp_out("out.txt", NULL);
     doc = slurp("scenes/README.md", NULL);
     assert_non_null(keys);
     assert_non_null(doc);
@@ -172,7 +177,7 @@ static void test_cli_bad_arguments(void **state)
 
 static void test_cli_run_outputs(void **state)
 {
-    char args[600], path[512], *pvd, *csv;
+    char args[600], *pvd, *csv;
     int lines = 0;
     size_t i, len;
     (void)state;
@@ -189,13 +194,11 @@ static void test_cli_run_outputs(void **state)
     /* 40 steps of 2e-4 s = 8e-3 s: frames at 0, 2, 4, 6, 8 ms */
     assert_true(exists("run/fluid_000004.vtp"));
     assert_false(exists("run/fluid_000005.vtp"));
-    snprintf(path, sizeof path, "%s/run/particles.pvd", g_tmp);
-    pvd = slurp(path, NULL);
+    pvd = slurp_out("run/particles.pvd", NULL);
     assert_non_null(strstr(pvd, "file=\"fluid_000004.vtp\""));
     assert_non_null(strstr(pvd, "part=\"1\" file=\"boundary.vtp\""));
     free(pvd);
-    snprintf(path, sizeof path, "%s/run/stats.csv", g_tmp);
-    csv = slurp(path, &len);
+    csv = slurp_out("run/stats.csv", &len);
     assert_true(strncmp(csv, "step,time,dt,n_fluid,avg_density,max_density,",
                         45) == 0);
     assert_non_null(strstr(csv, "avg_density_error,max_density_error,"
@@ -206,8 +209,7 @@ static void test_cli_run_outputs(void **state)
     assert_int_equal(lines, 1 + 41); /* header, step 0 .. 40 */
     free(csv);
     /* a VTK frame is a whole XML file */
-    snprintf(path, sizeof path, "%s/run/fluid_000004.vtp", g_tmp);
-    csv = slurp(path, &len);
+    csv = slurp_out("run/fluid_000004.vtp", &len);
     assert_non_null(strstr(csv, "NumberOfPoints=\"400\""));
     assert_non_null(strstr(csv, "Name=\"velocity\" NumberOfComponents=\"3\""));
     assert_true(len > 400 * 40);
@@ -219,7 +221,7 @@ static void test_cli_run_outputs(void **state)
 ** longer run's frames, and no file the CLI does not write. */
 static void test_cli_reused_out_dir(void **state)
 {
-    char args[600], path[512], *pvd;
+    char args[600], *pvd;
     (void)state;
     snprintf(args, sizeof args,
              "scenes/slabs_2d.ini --steps 40 --quiet "
@@ -240,8 +242,7 @@ static void test_cli_reused_out_dir(void **state)
     assert_false(exists("again/boundary.vtp"));
     assert_true(exists("again/notes.txt"));
     assert_true(exists("again/fluid_old.vtp"));
-    snprintf(path, sizeof path, "%s/again/particles.pvd", g_tmp);
-    pvd = slurp(path, NULL);
+    pvd = slurp_out("again/particles.pvd", NULL);
     assert_null(strstr(pvd, "fluid_000002.vtp"));
     assert_null(strstr(pvd, "boundary.vtp"));
     free(pvd);
@@ -249,7 +250,7 @@ static void test_cli_reused_out_dir(void **state)
 
 static void test_cli_thread_identity(void **state)
 {
-    char args[600], p1[512], p2[512], *a, *b;
+    char args[600], *a, *b;
     size_t la, lb;
     int t;
     (void)state;
@@ -259,17 +260,13 @@ static void test_cli_thread_identity(void **state)
                  "--set output.frame_interval=0 --out %s/t%d", t, g_tmp, t);
         assert_int_equal(run(args), 0);
     }
-    snprintf(p1, sizeof p1, "%s/t1/stats.csv", g_tmp);
-    snprintf(p2, sizeof p2, "%s/t2/stats.csv", g_tmp);
-    a = slurp(p1, &la);
-    b = slurp(p2, &lb);
+    a = slurp_out("t1/stats.csv", &la);
+    b = slurp_out("t2/stats.csv", &lb);
     assert_true(la == lb && memcmp(a, b, la) == 0);
     free(a);
     free(b);
-    snprintf(p1, sizeof p1, "%s/t1/fluid_000001.vtp", g_tmp);
-    snprintf(p2, sizeof p2, "%s/t2/fluid_000001.vtp", g_tmp);
-    a = slurp(p1, &la);
-    b = slurp(p2, &lb);
+    a = slurp_out("t1/fluid_000001.vtp", &la);
+    b = slurp_out("t2/fluid_000001.vtp", &lb);
     assert_non_null(a);
     assert_true(la == lb && memcmp(a, b, la) == 0);
     free(a);
