@@ -4,6 +4,7 @@
 #   make test            C tests (cmocka) and Python tests (pytest)
 #   make asan            the C tests under address and UB sanitizers
 #   make bench           benchmark table (build/bench.csv)
+#   make bench-splishsplash  the same cases against SPlisHSPlasH
 #   make validate        validation against experiment and theory
 #   make OPENMP=0        serial library
 #   make CC=clang        any C99 compiler with OpenMP
@@ -41,7 +42,7 @@ HEADERS := include/sph.h $(wildcard csrc/*.h) $(wildcard csrc/cli/*.h)
 TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 
-.PHONY: bench-bridge scene-docs all test test-c test-python asan bench validate clean cmocka venv
+.PHONY: bench-bridge bench-splishsplash scene-docs all test test-c test-python asan bench validate clean cmocka venv
 
 all: $(SPH_BIN) $(BUILD)/libsph.a $(BUILD)/libsph.so
 
@@ -109,6 +110,17 @@ validate: all $(VENV)/.stamp
 bench-bridge: all $(VENV)/.stamp
 	SPH_LIBRARY=$(CURDIR)/$(BUILD)/libsph.so $(VENV)/bin/python -m \
 	    sph_bridge.bench --csv $(BUILD)/bench_bridge.csv
+
+# libsph's speed against SPlisHSPlasH's wheel, same cases, one run
+# (tests/bench/splishsplash.py; its own environment: the wheel is large).
+SPLASH_VENV := $(BUILD)/venv-splash
+$(SPLASH_VENV)/.stamp: tests/bench/requirements-splishsplash.txt tests/ensure_venv.sh
+	@sh tests/ensure_venv.sh $(PYTHON) $(SPLASH_VENV) $<
+	@touch $@
+
+bench-splishsplash: $(BUILD)/bench $(SPLASH_VENV)/.stamp
+	$(SPLASH_VENV)/bin/python tests/bench/splishsplash.py \
+	    --bench $(BUILD)/bench $(SPLASH_ARGS)
 
 # Sanitizer build in its own directory, same sources and tests.
 ASAN := BUILD=build/asan SPH_BIN=build/asan/sph OPT="-O1 -g" \
