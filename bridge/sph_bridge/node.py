@@ -12,7 +12,8 @@ transient-local durability, so late subscribers get it. Services: ~/reset
 (std_srvs/Trigger) and ~/pause (std_srvs/SetBool).
 
 All the logic is in core.BridgeCore, tested without ROS; this layer only
-maps it onto rclpy (tested where ROS 2 is installed).
+maps it onto rclpy (tests/test_node_standin.py checks the mapping against
+a stand-in for rclpy; tests/test_node.py runs it where ROS 2 is sourced).
 """
 
 from __future__ import annotations

@@ -1,0 +1,258 @@
+"""The rclpy layer (node.py) against a stand-in for the part of the rclpy
+API it calls, so its wiring is tested where ROS 2 is not installed: the
+parameters and their defaults, the two publishers and their QoS, the
+timer's period, the ~/reset and ~/pause services, the clock in the
+header, and destroy_node. The stand-in follows rclpy's Jazzy signatures
+(Node.declare_parameter(name, value, descriptor), create_publisher(type,
+topic, qos), create_service(type, name, callback), create_timer(period,
+callback), get_clock().now().nanoseconds); the message classes are
+rosbags' independent Jazzy ones. This tests node.py, not rclpy:
+test_node.py runs the real one where ROS 2 is sourced."""
+
+import enum
+import sys
+import types
+from dataclasses import dataclass
+
+import numpy as np
+import pytest
+
+from sph_bridge.pointcloud import FIELD_NAMES, unpack
+
+CLOCK_NS = 1_500_000_000_123  # the stand-in clock: t = 1500 s + 123 ns
+
+
+class _Value:
+    def __init__(self, value):
+        self.value = value
+
+
+class _Publisher:
+    def __init__(self, msg_type, topic, qos):
+        self.msg_type, self.topic, self.qos = msg_type, topic, qos
+        self.messages = []
+
+    def publish(self, msg):
+        assert isinstance(msg, self.msg_type)
+        self.messages.append(msg)
+
+
+class _Logger:
+    def __init__(self):
+        self.lines = []
+
+    def info(self, msg, **kw):
+        self.lines.append(("info", msg))
+
+    def error(self, msg, **kw):
+        self.lines.append(("error", msg))
+
+
+class _Node:
+    """rclpy.node.Node, the calls node.py makes."""
+    overrides: dict = {}      # --ros-args -p name:=value
+
+    def __init__(self, node_name):
+        self.node_name = node_name
+        self.parameters, self.descriptors = {}, {}
+        self.publishers, self.services, self.timers = [], {}, []
+        self.logger = _Logger()
+        self.destroyed = False
+
+    def declare_parameter(self, name, value=None, descriptor=None):
+        assert name not in self.parameters, f"{name} declared twice"
+        self.parameters[name] = _Value(self.overrides.get(name, value))
+        self.descriptors[name] = descriptor
+        return self.parameters[name]
+
+    def get_parameter(self, name):
+        return self.parameters[name]     # KeyError if never declared
+
+    def create_publisher(self, msg_type, topic, qos_profile):
+        self.publishers.append(_Publisher(msg_type, topic, qos_profile))
+        return self.publishers[-1]
+
+    def create_service(self, srv_type, srv_name, callback):
+        self.services[srv_name] = (srv_type, callback)
+
+    def create_timer(self, timer_period_sec, callback):
+        self.timers.append((timer_period_sec, callback))
+
+    def get_clock(self):
+        now = types.SimpleNamespace(nanoseconds=CLOCK_NS)
+        return types.SimpleNamespace(now=lambda: now)
+
+    def get_logger(self):
+        return self.logger
+
+    def destroy_node(self):
+        self.destroyed = True
+        return True
+
+
+class HistoryPolicy(enum.Enum):
+    KEEP_LAST = 1
+    KEEP_ALL = 2
+
+
+class ReliabilityPolicy(enum.Enum):
+    RELIABLE = 1
+    BEST_EFFORT = 2
+
+
+class DurabilityPolicy(enum.Enum):
+    TRANSIENT_LOCAL = 1
+    VOLATILE = 2
+
+
+class QoSProfile:
+    def __init__(self, *, history, depth=None,
+                 reliability=ReliabilityPolicy.RELIABLE,
+                 durability=DurabilityPolicy.VOLATILE):
+        if history == HistoryPolicy.KEEP_LAST and depth is None:
+            raise ValueError("KEEP_LAST needs a depth")  # as rclpy
+        self.history, self.depth = history, depth
+        self.reliability, self.durability = reliability, durability
+
+
+@dataclass
+class ParameterDescriptor:
+    name: str = ""
+    description: str = ""
+    read_only: bool = False
+
+
+def _service(request_fields):
+    """A std_srvs service type: Request with the given fields, Response
+    with success and message."""
+    req = dataclass(type("Request", (), {"__annotations__": {
+        k: type(v) for k, v in request_fields.items()}, **request_fields}))
+
+    @dataclass
+    class Response:
+        success: bool = False
+        message: str = ""
+    return types.SimpleNamespace(Request=req, Response=Response)
+
+
+@pytest.fixture
+def standin(monkeypatch):
+    """Installs the stand-in rclpy and message modules; returns _Node."""
+    from rosbags.typesys import Stores, get_typestore
+    t = get_typestore(Stores.ROS2_JAZZY).types
+
+    def module(name, **attrs):
+        m = types.ModuleType(name)
+        m.__dict__.update(attrs)
+        monkeypatch.setitem(sys.modules, name, m)
+
+    module("rclpy", ok=lambda: True)
+    module("rclpy.node", Node=_Node)
+    module("rclpy.qos", QoSProfile=QoSProfile, HistoryPolicy=HistoryPolicy,
+           ReliabilityPolicy=ReliabilityPolicy,
+           DurabilityPolicy=DurabilityPolicy)
+    module("rcl_interfaces")
+    module("rcl_interfaces.msg", ParameterDescriptor=ParameterDescriptor)
+    module("sensor_msgs")
+    module("sensor_msgs.msg", PointCloud2=t["sensor_msgs/msg/PointCloud2"],
+           PointField=t["sensor_msgs/msg/PointField"])
+    module("std_msgs")
+    module("std_msgs.msg", Header=t["std_msgs/msg/Header"])
+    module("builtin_interfaces")
+    module("builtin_interfaces.msg", Time=t["builtin_interfaces/msg/Time"])
+    module("std_srvs")
+    module("std_srvs.srv", Trigger=_service({}),
+           SetBool=_service({"data": False}))
+    monkeypatch.setattr(_Node, "overrides", {})
+    return _Node
+
+
+def _node(standin, **overrides):
+    from sph_bridge.node import _make_node
+    standin.overrides = overrides
+    _, SphBridgeNode = _make_node()
+    return SphBridgeNode()
+
+
+def test_parameters_publishers_timer(standin, hydro):
+    node = _node(standin, scene_file=str(hydro), publish_rate=50.0,
+                 reliability="reliable")
+    assert node.node_name == "sph_bridge"
+    assert sorted(node.parameters) == sorted(
+        ["scene_file", "topic", "frame_id", "publish_rate",
+         "steps_per_publish", "realtime_factor", "reliability", "threads",
+         "threaded"])
+    assert node.descriptors["scene_file"].read_only
+    assert node.get_parameter("topic").value == "/sph/particles"
+    cloud, boundary = node.publishers
+    assert (cloud.topic, boundary.topic) == ("/sph/particles",
+                                             "/sph/boundary")
+    assert cloud.qos.reliability == ReliabilityPolicy.RELIABLE
+    assert (cloud.qos.history, cloud.qos.depth) == (HistoryPolicy.KEEP_LAST,
+                                                    1)
+    assert cloud.qos.durability == DurabilityPolicy.VOLATILE
+    # late subscribers get the boundary: latched
+    assert boundary.qos.durability == DurabilityPolicy.TRANSIENT_LOCAL
+    assert boundary.qos.reliability == ReliabilityPolicy.RELIABLE
+    (period, tick), = node.timers
+    assert period == pytest.approx(1 / 50.0)
+    fluid, walls = node.core.world.fluid_count, node.core.world.boundary_count
+    assert any(f"{fluid} fluid" in m for _, m in node.logger.lines)
+
+    for _ in range(3):
+        tick()
+    assert len(cloud.messages) == 3 and len(boundary.messages) == 1
+    msg = cloud.messages[-1]
+    assert msg.width == fluid == 800 and msg.height == 1
+    assert [f.name for f in msg.fields] == list(FIELD_NAMES)
+    assert (msg.header.stamp.sec, msg.header.stamp.nanosec) == (1500, 123)
+    assert msg.header.frame_id == "sph"
+    pts = unpack(msg.data)
+    # 3 ticks of steps_per_publish = 10 steps each; the cloud is the state
+    # after them: the world's own positions, as float32
+    assert node.core.world.step_count == 30
+    x = node.core.world.positions()
+    assert np.array_equal(pts["x"], x[:, 0].astype(np.float32))
+    assert np.array_equal(pts["y"], x[:, 1].astype(np.float32))
+    assert boundary.messages[0].width == walls
+    node.destroy_node()
+    assert node.destroyed and node.core.world is None
+
+
+def test_reliability_default_is_best_effort(standin, hydro):
+    node = _node(standin, scene_file=str(hydro))
+    assert node.publishers[0].qos.reliability == \
+        ReliabilityPolicy.BEST_EFFORT
+    assert node.timers[0][0] == pytest.approx(1 / 30.0)
+    node.destroy_node()
+
+
+def test_pause_and_reset_services(standin, hydro):
+    from std_srvs.srv import SetBool, Trigger
+    node = _node(standin, scene_file=str(hydro))
+    assert set(node.services) == {"~/reset", "~/pause"}
+    assert node.services["~/reset"][0] is Trigger
+    pause_type, pause = node.services["~/pause"]
+    assert pause_type is SetBool
+    tick = node.timers[0][1]
+    tick()
+    steps = node.core.world.step_count
+    assert steps == 10
+    r = pause(SetBool.Request(data=True), SetBool.Response())
+    assert r.success and r.message.startswith("paused")
+    tick()
+    assert node.core.world.step_count == steps   # paused: no step
+    r = pause(SetBool.Request(data=False), SetBool.Response())
+    assert r.success and r.message.startswith("running")
+    tick()
+    assert node.core.world.step_count == steps + 10
+    _, reset = node.services["~/reset"]
+    r = reset(Trigger.Request(), Trigger.Response())
+    assert r.success and "800 fluid particles at t = 0" in r.message
+    assert node.core.world.step_count == 0 and node.core.world.time == 0
+    node.destroy_node()
+
+
+def test_missing_scene_file_is_refused(standin):
+    with pytest.raises(ValueError, match="scene_file"):
+        _node(standin)
