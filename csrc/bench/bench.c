@@ -17,7 +17,9 @@
 ** validated 2-D dam break (5000 particles) run to t = 0.2 s with each
 ** solver and its own adaptive step, R times; it gives steps, the median
 ** wall time and the simulated seconds per wall second (cases dam-wcsph,
-** dam-iisph; CSV: --solver-csv PATH).
+** dam-iisph; CSV: --solver-csv PATH). Named with --cases, dam3d-wcsph and
+** dam3d-iisph run the same column a deep in 3-D (16 000 particles; minutes
+** on 2 cores, so not by default).
 */
 #define _POSIX_C_SOURCE 200809L
 
@@ -106,16 +108,22 @@ static void scene_text(const bench_case *c, char *buf, size_t size)
 ** nu = 3e-4 m^2/s, the validated scene) at a/h = 50 until the front nears
 ** the far wall, t = 0.2 s. The state equation bounds wcsph's step by
 ** 0.4 h / c = 1.8e-5 s; iisph's step is bounded by the flow, 0.4 h / v_max
-** (about 2.9e-4 s at 1.6 m/s), and time_step = 1e-3 s. */
+** (about 2.9e-4 s at 1.6 m/s), and time_step = 1e-3 s. In 3-D the column
+** and the tank are a deep, at a/h = 20. */
 typedef struct solver_case {
     const char *name;
+    int dim;
+    int cells;      /* a / h */
     const char *solver;
     double time_step;
+    int named_only; /* runs only when --cases names it */
 } solver_case;
 
 static const solver_case SOLVER_CASES[] = {
-    {"dam-wcsph", "wcsph", 1e-4},
-    {"dam-iisph", "iisph", 1e-3},
+    {"dam-wcsph", 2, 50, "wcsph", 1e-4, 0},
+    {"dam-iisph", 2, 50, "iisph", 1e-3, 0},
+    {"dam3d-wcsph", 3, 20, "wcsph", 1e-4, 1},
+    {"dam3d-iisph", 3, 20, "iisph", 1e-3, 1},
 };
 #define SOLVER_CASE_COUNT \
     ((int)(sizeof SOLVER_CASES / sizeof SOLVER_CASES[0]))
@@ -124,15 +132,21 @@ static const solver_case SOLVER_CASES[] = {
 static void solver_scene_text(const solver_case *c, char *buf, size_t size)
 {
     const double a = 0.05715;
+    char zero[4] = "", deep[32] = "";
+    if (c->dim == 3) {
+        strcpy(zero, " 0");
+        snprintf(deep, sizeof deep, " %.17g", a);
+    }
     snprintf(buf, size,
-             "[simulation]\ndimension = 2\nspacing = %.17g\n"
+             "[simulation]\ndimension = %d\nspacing = %.17g\n"
              "time_step = %g\nadaptive = true\nend_time = 1\n"
              "solver = %s\n"
              "[fluid]\ndensity = 1000\nstiffness = 6.25e5\n"
              "viscosity = 3e-4\nboundary_viscosity = 0\n"
-             "[container]\nmin = 0 0\nmax = %.17g %.17g\n"
-             "[fluid_block]\nmin = 0 0\nmax = %.17g %.17g\n",
-             a / 50, c->time_step, c->solver, 6 * a, 4 * a, a, 2 * a);
+             "[container]\nmin = 0 0%s\nmax = %.17g %.17g%s\n"
+             "[fluid_block]\nmin = 0 0%s\nmax = %.17g %.17g%s\n",
+             c->dim, a / c->cells, c->time_step, c->solver, zero, 6 * a,
+             4 * a, deep, zero, a, 2 * a, deep);
 }
 
 typedef struct row {
@@ -290,7 +304,8 @@ static int solver_table(const char *cases, const char *csv_path,
     FILE *csv = NULL;
     int k, i;
     for (k = 0; k < SOLVER_CASE_COUNT; k++) {
-        if (!listed(cases, SOLVER_CASES[k].name))
+        if (!listed(cases, SOLVER_CASES[k].name) ||
+            (SOLVER_CASES[k].named_only && !cases))
             continue;
         if (!csv) {
             csv = fopen(csv_path, "w");
@@ -301,9 +316,9 @@ static int solver_table(const char *cases, const char *csv_path,
             fprintf(csv, "case,threads,particles,steps,sim_time_s,wall_s,"
                          "sim_s_per_wall_s,iterations_per_step,"
                          "max_density_error,bytes_per_particle\n");
-            printf("\ntime to solution: 2-D dam break to t = %g s, median "
+            printf("\ntime to solution: dam break to t = %g s, median "
                    "of %d runs\n", SOLVER_END_TIME, repeat);
-            printf("%-9s %3s %9s %6s %8s %10s %8s %9s %7s\n", "case",
+            printf("%-11s %3s %9s %6s %8s %10s %8s %9s %7s\n", "case",
                    "thr", "particles", "steps", "wall s", "sim s/s",
                    "iter/st", "max err", "B/part");
         }
@@ -313,7 +328,7 @@ static int solver_table(const char *cases, const char *csv_path,
                 fclose(csv);
                 return 0;
             }
-            printf("%-9s %3d %9lld %6lld %8.3f %10.4g %8.1f %8.2f%% %7.1f\n",
+            printf("%-11s %3d %9lld %6lld %8.3f %10.4g %8.1f %8.2f%% %7.1f\n",
                    SOLVER_CASES[k].name, threads[i], r.particles, r.steps,
                    r.wall, SOLVER_END_TIME / r.wall, r.iterations,
                    100 * r.density_error, r.bytes_per_particle);
