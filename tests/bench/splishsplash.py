@@ -108,8 +108,10 @@ def splash_scene(spec: dict, box_obj: str) -> dict:
     # One layer of wall particles on the box's surface, one spacing from
     # the fluid as in SPlisHSPlasH's own scenes: the surface lies on
     # libsph's inner wall layer, dx/2 outside the tank (geometry.c).
-    tank = TANK[:dim] + [1.0 - dx] * (3 - dim)
-    centre = [t / 2 if k < dim else 0.0 for k, t in enumerate(tank)]
+    # (in 2-D the box's depth is immaterial: SPlisHSPlasH samples its
+    # section z = 0)
+    centre = [TANK[0] / 2, TANK[1] / 2, TANK[2] / 2 if dim == 3 else 0.0]
+    scale = [TANK[0] + dx, TANK[1] + dx, TANK[2] + dx if dim == 3 else 1.0]
     return {
         "Configuration": {
             "pause": False, "sim2D": dim == 2, "particleRadius": dx / 2,
@@ -122,7 +124,7 @@ def splash_scene(spec: dict, box_obj: str) -> dict:
                        "viscosity": NU, "viscosityMethod": 1}],
         "FluidBlocks": [{"denseMode": 0, "start": lo, "end": hi}],
         "RigidBodies": [{"geometryFile": box_obj, "translation": centre,
-                         "scale": [t + dx for t in tank],
+                         "scale": scale,
                          "isDynamic": False, "isWall": True,
                          "samplingMode": 1, "mapInvert": True}],
     }
@@ -133,7 +135,7 @@ def child(spec: dict) -> None:
     by os._exit: the wheel's teardown crashes after a run, and by then the
     figures are out."""
     sph = _load_splash()
-    work = tempfile.mkdtemp(prefix="splash-")
+    work = spec["work"]          # the parent's temporary directory
     box = os.path.join(work, "box.obj")
     with open(box, "w") as f:
         f.write(UNIT_BOX)
@@ -155,12 +157,11 @@ def child(spec: dict) -> None:
         sim = sph.Simulation.getCurrent()
         fm = sim.getFluidModel(0)
         n = fm.numActiveParticles()
-        xs = [fm.getPosition(i)[0] for i in range(n)]
+        finite = all(v == v for i in range(n) for v in fm.getPosition(i))
         print("RESULT " + json.dumps({
             "s_per_step": statistics.median(batches), "particles": n,
             "boundary": sim.getBoundaryModel(0).numberOfParticles(),
-            "front": float(max(xs)), "finite": all(x == x for x in xs)}),
-            flush=True)
+            "finite": finite}), flush=True)
         os._exit(0)
 
     base.setTimeStepCB(on_step)
@@ -180,9 +181,10 @@ def case_spec(name: str, repeat: int) -> dict:
 
 def run_child(spec: dict, threads: int) -> dict:
     env = dict(os.environ, OMP_NUM_THREADS=str(threads))
-    p = subprocess.run([sys.executable, os.path.abspath(__file__),
-                        "--child", json.dumps(spec)], env=env,
-                       capture_output=True, text=True)
+    with tempfile.TemporaryDirectory(prefix="splash-") as work:
+        p = subprocess.run([sys.executable, os.path.abspath(__file__),
+                            "--child", json.dumps(dict(spec, work=work))],
+                           env=env, capture_output=True, text=True)
     for line in p.stdout.splitlines():
         if line.startswith("RESULT "):
             return json.loads(line[7:])
