@@ -1,7 +1,7 @@
 /*
 ** iisph.c - the IISPH pressure solve (iisph.h): the passes, instantiated
-** once per dimension from iisph_dim.h, and the Jacobi iteration. The
-** dimension is chosen once per pass.
+** from iisph_dim.h once per dimension and pair layout (full or compact),
+** and the Jacobi iteration. The variant is chosen once per pass.
 **
 ** One solve (Ihmsen et al. 2014, its pressure solve and integration):
 **     v* = v + dt a_nonpressure
@@ -17,11 +17,28 @@
 #include <math.h>
 
 #define DIM 2
+#define PAIRS_COMPACT 0
 #include "iisph_dim.h"
+#undef PAIRS_COMPACT
+#define PAIRS_COMPACT 1
+#include "iisph_dim.h"
+#undef PAIRS_COMPACT
 #undef DIM
 #define DIM 3
+#define PAIRS_COMPACT 0
 #include "iisph_dim.h"
+#undef PAIRS_COMPACT
+#define PAIRS_COMPACT 1
+#include "iisph_dim.h"
+#undef PAIRS_COMPACT
 #undef DIM
+
+/* The block functions of the world's dimension and pair layout, chosen
+** once per pass (name_full_2d, name_compact_3d, ...). */
+#define VARIANT(w, name)                                                  \
+    ((w)->p.dim == 2                                                      \
+         ? ((w)->pair_compact ? name##_compact_2d : name##_full_2d)       \
+         : ((w)->pair_compact ? name##_compact_3d : name##_full_3d))
 
 static void count_pairs(sph_world *w)
 {
@@ -41,8 +58,9 @@ static void count_pairs(sph_world *w)
 ** quarter more than needed when they are too small. */
 static int32_t reserve_pairs(sph_world *w)
 {
+    const int32_t arrays = sph__iisph_pair_arrays(w);
     int64_t i, total;
-    int32_t a;
+    int32_t a, ok;
     w->pair_start[0] = 0;
     for (i = 0; i < w->n; i++)
         w->pair_start[i + 1] += w->pair_start[i];
@@ -50,16 +68,18 @@ static int32_t reserve_pairs(sph_world *w)
     if (total <= w->pair_cap)
         return SPH_OK;
     sph__free(&w->alloc, w->pair_j);
-    for (a = 0; a < w->p.dim; a++)
+    for (a = 0; a < arrays; a++)
         sph__free(&w->alloc, w->pair_g[a]);
     w->pair_cap = total + total / 4;
     w->pair_j = (int32_t *)sph__calloc(&w->alloc, (size_t)w->pair_cap,
                                        sizeof(int32_t));
-    for (a = 0; a < w->p.dim; a++)
+    ok = w->pair_j != NULL;
+    for (a = 0; a < arrays; a++) {
         w->pair_g[a] = (sph_real *)sph__calloc(&w->alloc, (size_t)w->pair_cap,
                                                sizeof(sph_real));
-    if (w->pair_j && w->pair_g[0] && w->pair_g[1] &&
-        (w->p.dim == 2 || w->pair_g[2]))
+        ok = ok && w->pair_g[a];
+    }
+    if (ok)
         return SPH_OK;
     w->pair_cap = 0;
     return sph__world_fail(w, SPH_ERROR_NOMEM,
@@ -71,29 +91,21 @@ static int32_t reserve_pairs(sph_world *w)
 static void prepare(sph_world *w, double dt)
 {
     int32_t blk, nblocks = w->nblocks;
-    if (w->p.dim == 2) {
-        SPH_OMP(parallel for num_threads(w->threads) schedule(static))
-        for (blk = 0; blk < nblocks; blk++)
-            iisph_prepare_block_2d(w, blk, dt);
-    } else {
-        SPH_OMP(parallel for num_threads(w->threads) schedule(static))
-        for (blk = 0; blk < nblocks; blk++)
-            iisph_prepare_block_3d(w, blk, dt);
-    }
+    void (*block)(sph_world *, int32_t, double) =
+        VARIANT(w, iisph_prepare_block);
+    SPH_OMP(parallel for num_threads(w->threads) schedule(static))
+    for (blk = 0; blk < nblocks; blk++)
+        block(w, blk, dt);
 }
 
 static void pressure_accelerations(sph_world *w, int final)
 {
     int32_t blk, nblocks = w->nblocks;
-    if (w->p.dim == 2) {
-        SPH_OMP(parallel for num_threads(w->threads) schedule(static))
-        for (blk = 0; blk < nblocks; blk++)
-            iisph_pressure_block_2d(w, blk, final);
-    } else {
-        SPH_OMP(parallel for num_threads(w->threads) schedule(static))
-        for (blk = 0; blk < nblocks; blk++)
-            iisph_pressure_block_3d(w, blk, final);
-    }
+    void (*block)(sph_world *, int32_t, int) =
+        VARIANT(w, iisph_pressure_block);
+    SPH_OMP(parallel for num_threads(w->threads) schedule(static))
+    for (blk = 0; blk < nblocks; blk++)
+        block(w, blk, final);
 }
 
 /* One Jacobi sweep; returns the mean predicted compression / rho0 of the
@@ -102,18 +114,19 @@ static double jacobi(sph_world *w, double dt, double aii_min)
 {
     int32_t blk, nblocks = w->nblocks;
     double sum = 0;
-    if (w->p.dim == 2) {
-        SPH_OMP(parallel for num_threads(w->threads) schedule(static))
-        for (blk = 0; blk < nblocks; blk++)
-            iisph_jacobi_block_2d(w, blk, dt, aii_min);
-    } else {
-        SPH_OMP(parallel for num_threads(w->threads) schedule(static))
-        for (blk = 0; blk < nblocks; blk++)
-            iisph_jacobi_block_3d(w, blk, dt, aii_min);
-    }
+    void (*block)(sph_world *, int32_t, double, double) =
+        VARIANT(w, iisph_jacobi_block);
+    SPH_OMP(parallel for num_threads(w->threads) schedule(static))
+    for (blk = 0; blk < nblocks; blk++)
+        block(w, blk, dt, aii_min);
     for (blk = 0; blk < nblocks; blk++)
         sum += w->partial[(size_t)blk * RED_COUNT + RED_SOLVER];
     return w->n > 0 ? sum / ((double)w->n * w->p.rho0) : 0.0;
+}
+
+int32_t sph__iisph_pair_arrays(const sph_world *w)
+{
+    return w->pair_compact ? 1 : w->p.dim;
 }
 
 double sph__iisph_pairs_per_particle(const sph_params *p)

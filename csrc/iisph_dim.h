@@ -27,16 +27,62 @@
 ** the prepare pass stores them once per step as a pair list (for particle
 ** i, pairs pair_start[i] .. pair_start[i+1] - 1, in the grid's order), and
 ** the two passes of every round read the list instead of searching cells.
+**
+** Included once per DIM with PAIRS_COMPACT 0 or 1 (PNAME(f) is f_full_2d
+** or f_compact_2d, ...). Full pairs store grad_i W_ij = f_ij x_ij; compact
+** pairs, for worlds without a periodic axis, store only the factor f_ij =
+** G (dW/dq)/(alpha r) and take x_ij = x_i - x_j from the positions, which
+** do not move during the solve: the same numbers from 1/3 of the memory in
+** 3-D (1/2 in 2-D). With a periodic axis x_ij may be an image's.
 */
 #include "dim.h"
 
-/* Stores the fluid neighbours j of particle i in segments fs and
-** grad W_ij from slot k on. A pair is a neighbour when 0 < |x_ij| < 2h
+#undef PNAME
+#undef PAIR_LOCALS
+#undef PAIR_I
+#undef GX
+#undef GY
+#undef GZ
+#if PAIRS_COMPACT
+#define PNAME(name) NAME(name##_compact)
+#define GX(k, j) (pf[k] * (qi0 - q0[j]))
+#define GY(k, j) (pf[k] * (qi1 - q1[j]))
+#define GZ(k, j) (pf[k] * (qi2 - q2[j]))
+#if DIM == 3
+#define PAIR_LOCALS                                                     \
+    const sph_real *restrict pf = w->pair_g[0];                         \
+    const sph_real *restrict q0 = w->x[0], *restrict q1 = w->x[1],      \
+                   *restrict q2 = w->x[2]
+#define PAIR_I(i) const sph_real qi0 = q0[i], qi1 = q1[i], qi2 = q2[i]
+#else
+#define PAIR_LOCALS                                                     \
+    const sph_real *restrict pf = w->pair_g[0];                         \
+    const sph_real *restrict q0 = w->x[0], *restrict q1 = w->x[1]
+#define PAIR_I(i) const sph_real qi0 = q0[i], qi1 = q1[i]
+#endif
+#else
+#define PNAME(name) NAME(name##_full)
+#define GX(k, j) (g0[k])
+#define GY(k, j) (g1[k])
+#define GZ(k, j) (g2[k])
+#define PAIR_I(i) (void)0
+#if DIM == 3
+#define PAIR_LOCALS                                                     \
+    const sph_real *restrict g0 = w->pair_g[0],                         \
+                   *restrict g1 = w->pair_g[1], *restrict g2 = w->pair_g[2]
+#else
+#define PAIR_LOCALS                                                     \
+    const sph_real *restrict g0 = w->pair_g[0], *restrict g1 = w->pair_g[1]
+#endif
+#endif
+
+/* Stores the fluid neighbours j of particle i in segments fs and their
+** grad W_ij (full) or f_ij (compact) from slot k on. A pair is a neighbour when 0 < |x_ij| < 2h
 ** (j = i and coincident particles add nothing to any sum); the count pass
 ** below tests the same condition on the same numbers. */
-static inline void NAME(iisph_pairs)(sph_world *w, int32_t i,
-                                     const sph_segment *fs, int32_t nfs,
-                                     int64_t k)
+static inline void PNAME(iisph_pairs)(sph_world *w, int32_t i,
+                                      const sph_segment *fs, int32_t nfs,
+                                      int64_t k)
 {
     const sph_real *const *x = (const sph_real *const *)w->x;
     const sph_real inv_h = (sph_real)(1.0 / w->p.h);
@@ -60,16 +106,21 @@ static inline void NAME(iisph_pairs)(sph_world *w, int32_t i,
             r = SPH_SQRT(r2);
             f = G * sph_pair_dshape(r * inv_h) / r;
             w->pair_j[k] = j;
+#if PAIRS_COMPACT
+            w->pair_g[0][k] = f;
+#else
             w->pair_g[0][k] = f * dx;
             w->pair_g[1][k] = f * dy;
 #if DIM == 3
             w->pair_g[2][k] = f * dz;
+#endif
 #endif
             k++;
         }
     }
 }
 
+#if !PAIRS_COMPACT
 /* The fluid neighbour counts of block blk into pair_start[i + 1], with
 ** the condition of iisph_pairs in a loop that vectorises. */
 SPH_CLONES static void NAME(iisph_count_block)(sph_world *w, int32_t blk)
@@ -109,13 +160,14 @@ SPH_CLONES static void NAME(iisph_count_block)(sph_world *w, int32_t blk)
         w->pair_start[i + 1] = count;
     }
 }
+#endif
 
 /* Once per step, after the counts: the pair list, the source term s_i,
 ** the diagonal a_ii and gb_i from the predicted velocities v* (held in
 ** w->ap), and the pressure's start value p_i / 2 of the last step's
 ** (Ihmsen et al. 2014). */
-SPH_CLONES static void NAME(iisph_prepare_block)(sph_world *w, int32_t blk,
-                                                 double dt)
+SPH_CLONES static void PNAME(iisph_prepare_block)(sph_world *w,
+                                                  int32_t blk, double dt)
 {
     const sph_params *p = &w->p;
     const sph_grid *g = &w->grid;
@@ -128,6 +180,7 @@ SPH_CLONES static void NAME(iisph_prepare_block)(sph_world *w, int32_t blk,
     const double G = p->alpha / p->h, m = p->mass, rho0 = p->rho0;
     const double gw = p->wall_pressure;
     const int32_t n = w->n;
+    PAIR_LOCALS;
     sph_segment fs[SPH_MAX_SEGMENTS], bs[SPH_MAX_SEGMENTS];
     int32_t nfs = 0, nbs = 0, cell = -1, i, s, j;
     int32_t end = (blk + 1) * SPH_BLOCK < n ? (blk + 1) * SPH_BLOCK : n;
@@ -146,13 +199,14 @@ SPH_CLONES static void NAME(iisph_prepare_block)(sph_world *w, int32_t blk,
             nfs = sph__grid_segments(g, w->cell_start, c, fs);
             nbs = sph__grid_segments(g, w->bcell_start, c, bs);
         }
-        NAME(iisph_pairs)(w, i, fs, nfs, k0);
+        PAIR_I(i);
+        PNAME(iisph_pairs)(w, i, fs, nfs, k0);
         (void)vz;
         for (k = k0; k < k1; k++) {
             const int32_t jj = w->pair_j[k];
-            double gx = (double)w->pair_g[0][k], gy = (double)w->pair_g[1][k];
+            double gx = (double)GX(k, jj), gy = (double)GY(k, jj);
 #if DIM == 3
-            double gz = (double)w->pair_g[2][k];
+            double gz = (double)GZ(k, jj);
             gf[2] += gz;
             div += (double)(vx - vs[0][jj]) * gx +
                    (double)(vy - vs[1][jj]) * gy +
@@ -218,16 +272,13 @@ SPH_CLONES static void NAME(iisph_prepare_block)(sph_world *w, int32_t blk,
 /* a^p of the fluid particles of block blk from p_i/rho_i^2 in w->pterm.
 ** With final set, adds it to w->a and writes the wall-force (added to the
 ** viscous one) and |a|^2 partials. */
-SPH_CLONES static void NAME(iisph_pressure_block)(sph_world *w, int32_t blk,
-                                                  int final)
+SPH_CLONES static void PNAME(iisph_pressure_block)(sph_world *w,
+                                                   int32_t blk, int final)
 {
     const sph_params *p = &w->p;
     const sph_real *restrict pterm = w->pterm;
     const int32_t *restrict pj = w->pair_j;
-    const sph_real *restrict g0 = w->pair_g[0], *restrict g1 = w->pair_g[1];
-#if DIM == 3
-    const sph_real *restrict g2 = w->pair_g[2];
-#endif
+    PAIR_LOCALS;
     const double m = p->mass, gw = p->wall_pressure;
     const int32_t n = w->n;
     int32_t i, a;
@@ -241,13 +292,15 @@ SPH_CLONES static void NAME(iisph_pressure_block)(sph_world *w, int32_t blk,
         sph_real fx = 0, fy = 0, fz = 0;
         double f[3], acc, a2 = 0;
         int64_t k;
+        PAIR_I(i);
         SPH_SIMD(reduction(+ : fx, fy, fz))
         for (k = w->pair_start[i]; k < k1; k++) {
-            sph_real t = pti + pterm[pj[k]];
-            fx += t * g0[k];
-            fy += t * g1[k];
+            const int32_t j = pj[k];
+            sph_real t = pti + pterm[j];
+            fx += t * GX(k, j);
+            fy += t * GY(k, j);
 #if DIM == 3
-            fz += t * g2[k];
+            fz += t * GZ(k, j);
 #endif
         }
         f[0] = (double)fx;
@@ -280,16 +333,16 @@ SPH_CLONES static void NAME(iisph_pressure_block)(sph_world *w, int32_t blk,
 ** r_i = s_i - (A p)_i is rho0 minus the density p would reach, so the
 ** predicted compression is -r_i; p_i += omega r_i / a_ii, clamped at 0
 ** when clamping is on. Writes the block's sum of compressions. */
-SPH_CLONES static void NAME(iisph_jacobi_block)(sph_world *w, int32_t blk,
-                                                double dt, double aii_min)
+SPH_CLONES static void PNAME(iisph_jacobi_block)(sph_world *w, int32_t blk,
+                                                 double dt, double aii_min)
 {
     const sph_params *p = &w->p;
     const int32_t *restrict pj = w->pair_j;
-    const sph_real *restrict g0 = w->pair_g[0], *restrict g1 = w->pair_g[1];
     const sph_real *restrict a0 = w->ap[0], *restrict a1 = w->ap[1];
 #if DIM == 3
-    const sph_real *restrict g2 = w->pair_g[2], *restrict a2 = w->ap[2];
+    const sph_real *restrict a2 = w->ap[2];
 #endif
+    PAIR_LOCALS;
     const double m = p->mass, omega = 0.5;
     const int32_t n = w->n;
     int32_t i;
@@ -305,14 +358,15 @@ SPH_CLONES static void NAME(iisph_jacobi_block)(sph_world *w, int32_t blk,
         sph_real sum = 0;
         double Ap, r, pr, rho = w->rho[i];
         int64_t k;
+        PAIR_I(i);
         SPH_SIMD(reduction(+ : sum))
         for (k = w->pair_start[i]; k < k1; k++) {
             const int32_t j = pj[k];
 #if DIM == 3
-            sum += (ax - a0[j]) * g0[k] + (ay - a1[j]) * g1[k] +
-                   (az - a2[j]) * g2[k];
+            sum += (ax - a0[j]) * GX(k, j) + (ay - a1[j]) * GY(k, j) +
+                   (az - a2[j]) * GZ(k, j);
 #else
-            sum += (ax - a0[j]) * g0[k] + (ay - a1[j]) * g1[k];
+            sum += (ax - a0[j]) * GX(k, j) + (ay - a1[j]) * GY(k, j);
 #endif
         }
         Ap = m * (double)sum + (double)ax * (double)w->gb[0][i] +

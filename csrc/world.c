@@ -269,12 +269,14 @@ static int allocate(sph_world *w, int64_t nf, int64_t nb)
     if (ok && w->p.solver == SPH_SOLVER_IISPH) {
         int64_t pairs =
             (int64_t)ceil(sph__iisph_pairs_per_particle(&w->p) * (double)nf);
+        w->pair_compact = !w->p.periodic[0] && !w->p.periodic[1] &&
+                          !w->p.periodic[2];
         ok = alloc_reals(w, &w->press, 1, nf) &&
              alloc_reals(w, &w->aii, 1, nf) &&
              alloc_reals(w, &w->src, 1, nf) &&
              alloc_reals(w, w->ap, dim, nf) &&
              alloc_reals(w, w->gb, dim, nf) &&
-             alloc_reals(w, w->pair_g, dim, pairs);
+             alloc_reals(w, w->pair_g, sph__iisph_pair_arrays(w), pairs);
         w->pair_start = (int64_t *)sph__calloc(&w->alloc, (size_t)nf + 1,
                                                sizeof(int64_t));
         w->pair_j = alloc_ints(w, pairs);

@@ -4,6 +4,7 @@
 ** neighbours, 2-D and 3-D columns that hold their weight at rest density
 ** with a time step seven times the explicit solver's sound-speed limit (at
 ** which that solver fails), bit-identical results for any thread count,
+** the two pair layouts against each other,
 ** and a step whose neighbour pairs outgrow their memory.
 */
 #include "test_util.h"
@@ -281,6 +282,91 @@ static void test_iisph_determinism(void **state)
     }
 }
 
+/* Steps a world of text with overrides sets n times; returns its fluid
+** positions (creation order) and checks every step converged. */
+static double *collapse(const char *text, const char *const *sets,
+                        int count, int steps)
+{
+    sph_world *w = make_world(text, sets, count, 1);
+    double *x;
+    int i;
+    for (i = 0; i < steps; i++) {
+        sph_stats st;
+        assert_int_equal(sph_world_step(w), SPH_OK);
+        sph_world_stats(w, &st, sizeof st);
+        assert_true(st.solver_iterations < 100);
+    }
+    x = read_field(w, SPH_FLUID, SPH_FIELD_POSITION);
+    sph_world_destroy(w);
+    return x;
+}
+
+/* Runs the scene with overrides walls (compact pairs) and periodic (full
+** pairs) for steps steps: n particles, each within 1e-9 m of its twin,
+** while the fastest moved more than moved_min from the start; the
+** particles' x (and z in 3-D) stay within lo .. hi. */
+static void compare_layouts(int dim, const char *const *walls,
+                            int nwalls, const char *const *periodic,
+                            int nperiodic, int steps, int64_t n,
+                            double moved_min, double lo, double hi)
+{
+    double *x0 = collapse(COLUMN, walls, nwalls, 0);
+    double *a = collapse(COLUMN, walls, nwalls, steps);
+    double *b = collapse(COLUMN, periodic, nperiodic, steps);
+    double worst = 0, moved = 0;
+    int64_t i;
+    for (i = 0; i < 3 * n; i++) {
+        worst = fmax(worst, fabs(a[i] - b[i]));
+        moved = fmax(moved, fabs(a[i] - x0[i]));
+    }
+    printf("  %d-D: layouts differ by %.3g m, particles moved %.3g m\n", dim,
+           worst, moved);
+    assert_true(moved > moved_min);
+    assert_true(worst < 1e-9);
+    for (i = 0; i < n; i++) {
+        assert_true(a[3 * i] > lo && a[3 * i] < hi);
+        if (dim == 3)
+            assert_true(a[3 * i + 2] > lo && a[3 * i + 2] < hi);
+    }
+    free(a);
+    free(b);
+    free(x0);
+}
+
+/* The two pair layouts compute the same solve. Without a periodic axis
+** the pairs hold only f_ij and x_ij comes from the positions (compact);
+** with one they hold grad W_ij (full). A column 20 x 20 in the middle of a
+** tank 60 spacings wide collapses to both sides for 30 steps of 2e-3 s;
+** its particles stay 8 spacings from the side walls (beyond their 2.2
+** spacings of support) and 26 from their periodic images, so walls or a
+** periodic x give the same physics, and the positions agree to rounding
+** (the grids sum in different orders): within 1e-9 m of each other, while
+** the column moves them by up to 3 cm. The same in 3-D, a column 10 x 10
+** x 10 in a tank 30 wide and deep, with x and z periodic (its particles
+** 8 spacings from the walls, 18 from their images). */
+static void test_iisph_pair_layouts(void **state)
+{
+    static const char *const wide[] = {
+        "container.max=0.6 0.3", "fluid_block.min=0.2 0",
+        "fluid_block.max=0.4 0.2"};
+    static const char *const wide_x[] = {
+        "container.max=0.6 0.3", "fluid_block.min=0.2 0",
+        "fluid_block.max=0.4 0.2", "container.periodic=x"};
+    static const char *const cube[] = {
+        "simulation.dimension=3", "simulation.gravity=0 -9.81 0",
+        "container.min=0 0 0", "container.max=0.3 0.2 0.3",
+        "fluid_block.min=0.1 0 0.1", "fluid_block.max=0.2 0.1 0.2"};
+    static const char *const cube_xz[] = {
+        "simulation.dimension=3", "simulation.gravity=0 -9.81 0",
+        "container.min=0 0 0", "container.max=0.3 0.2 0.3",
+        "fluid_block.min=0.1 0 0.1", "fluid_block.max=0.2 0.1 0.2",
+        "container.periodic=x z"};
+    (void)state;
+    compare_layouts(2, wide, 3, wide_x, 4, 30, 400, 0.01, 0.08, 0.52);
+    compare_layouts(3, cube, 6, cube_xz, 7, 20, 1000, 0.005, 0.08,
+                    0.22);
+}
+
 /* An allocator that fails while *ud is set. */
 static void *gated_alloc(void *ud, void *ptr, size_t old_size,
                          size_t new_size)
@@ -344,6 +430,7 @@ int main(void)
         cmocka_unit_test(test_iisph_hydrostatic_column_3d),
         cmocka_unit_test(test_wcsph_fails_at_that_step),
         cmocka_unit_test(test_iisph_determinism),
+        cmocka_unit_test(test_iisph_pair_layouts),
         cmocka_unit_test(test_iisph_pairs_grow),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
