@@ -1,7 +1,7 @@
 /*
 ** iisph.c - the IISPH pressure solve (iisph.h): the passes, instantiated
-** from iisph_dim.h once per dimension and pair layout (full or compact),
-** and the Jacobi iteration. The variant is chosen once per pass.
+** from iisph_dim.h once per dimension and pair layout (full; compact in
+** 3-D), and the Jacobi iteration. The variant is chosen once per pass.
 **
 ** One solve (Ihmsen et al. 2014, its pressure solve and integration):
 **     v* = v + dt a_nonpressure
@@ -20,9 +20,6 @@
 #define PAIRS_COMPACT 0
 #include "iisph_dim.h"
 #undef PAIRS_COMPACT
-#define PAIRS_COMPACT 1
-#include "iisph_dim.h"
-#undef PAIRS_COMPACT
 #undef DIM
 #define DIM 3
 #define PAIRS_COMPACT 0
@@ -34,11 +31,11 @@
 #undef DIM
 
 /* The block functions of the world's dimension and pair layout, chosen
-** once per pass (name_full_2d, name_compact_3d, ...). */
+** once per pass: name_full_2d, name_full_3d or name_compact_3d. */
 #define VARIANT(w, name)                                                  \
-    ((w)->p.dim == 2                                                      \
-         ? ((w)->pair_compact ? name##_compact_2d : name##_full_2d)       \
-         : ((w)->pair_compact ? name##_compact_3d : name##_full_3d))
+    ((w)->p.dim == 2 ? name##_full_2d                                     \
+                     : ((w)->pair_compact ? name##_compact_3d             \
+                                          : name##_full_3d))
 
 static void count_pairs(sph_world *w)
 {

@@ -22,8 +22,8 @@ SPH_INTERNAL int32_t sph__iisph_solve(sph_world *w, double dt);
 /* Pairs a particle is given room for at creation: the lattice's
 ** neighbours within the support, with room for compression. */
 SPH_INTERNAL double sph__iisph_pairs_per_particle(const sph_params *p);
-/* The real arrays a pair takes (w->pair_g): 1 for compact pairs (no
-** periodic axis, set at creation), else one per dimension. */
+/* The real arrays a pair takes (w->pair_g): 1 for compact pairs (3-D
+** without a periodic axis, set at creation), else one per dimension. */
 SPH_INTERNAL int32_t sph__iisph_pair_arrays(const sph_world *w);
 
 #endif /* SPH_IISPH_H */

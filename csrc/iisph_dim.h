@@ -28,12 +28,16 @@
 ** i, pairs pair_start[i] .. pair_start[i+1] - 1, in the grid's order), and
 ** the two passes of every round read the list instead of searching cells.
 **
-** Included once per DIM with PAIRS_COMPACT 0 or 1 (PNAME(f) is f_full_2d
-** or f_compact_2d, ...). Full pairs store grad_i W_ij = f_ij x_ij; compact
-** pairs, for worlds without a periodic axis, store only the factor f_ij =
-** G (dW/dq)/(alpha r) and take x_ij = x_i - x_j from the positions, which
-** do not move during the solve: the same numbers from 1/3 of the memory in
-** 3-D (1/2 in 2-D). With a periodic axis x_ij may be an image's.
+** Included with DIM and PAIRS_COMPACT 0 or 1 (PNAME(f) is f_full_2d,
+** f_compact_3d, ...). Full pairs store grad_i W_ij = f_ij x_ij; compact
+** pairs store only the factor f_ij = G (dW/dq)/(alpha r) and take x_ij =
+** x_i - x_j from the positions, which do not move during the solve: the
+** same numbers from a third of the pair memory. iisph.c uses them in 3-D
+** without a periodic axis (with one, x_ij may be an image's): there they
+** took the dam break of the bench from 1482 to 946 bytes a particle for
+** 4 % more instructions (the gathers of x_j) and time; in 2-D they took
+** 466 to 365 bytes for 19 % more instructions and about 20 % more time,
+** so 2-D keeps full pairs.
 */
 #include "dim.h"
 

@@ -269,8 +269,10 @@ static int allocate(sph_world *w, int64_t nf, int64_t nb)
     if (ok && w->p.solver == SPH_SOLVER_IISPH) {
         int64_t pairs =
             (int64_t)ceil(sph__iisph_pairs_per_particle(&w->p) * (double)nf);
-        w->pair_compact = !w->p.periodic[0] && !w->p.periodic[1] &&
-                          !w->p.periodic[2];
+        /* compact pairs save 36 % of the memory in 3-D for 4 % more time;
+           in 2-D they would save 22 % for 20 % (iisph_dim.h) */
+        w->pair_compact = dim == 3 && !w->p.periodic[0] &&
+                          !w->p.periodic[1] && !w->p.periodic[2];
         ok = alloc_reals(w, &w->press, 1, nf) &&
              alloc_reals(w, &w->aii, 1, nf) &&
              alloc_reals(w, &w->src, 1, nf) &&

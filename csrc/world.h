@@ -100,7 +100,7 @@ struct sph_world {
     int32_t *pair_j;       /* the neighbour j of each pair */
     sph_real *pair_g[3];   /* grad_i W_ij of each pair; compact pairs:
                               pair_g[0] = f_ij, grad_i W_ij = f_ij x_ij */
-    int32_t pair_compact;  /* no periodic axis: pairs hold only f_ij */
+    int32_t pair_compact;  /* 3-D, no periodic axis: pairs hold f_ij */
     int64_t pair_cap;      /* pairs the arrays hold */
     int32_t iterations;    /* of the last step's pressure solve */
     double solver_error;   /* its mean predicted compression / rho0 */

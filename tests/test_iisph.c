@@ -301,57 +301,18 @@ static double *collapse(const char *text, const char *const *sets,
     return x;
 }
 
-/* Runs the scene with overrides walls (compact pairs) and periodic (full
-** pairs) for steps steps: n particles, each within 1e-9 m of its twin,
-** while the fastest moved more than moved_min from the start; the
-** particles' x (and z in 3-D) stay within lo .. hi. */
-static void compare_layouts(int dim, const char *const *walls,
-                            int nwalls, const char *const *periodic,
-                            int nperiodic, int steps, int64_t n,
-                            double moved_min, double lo, double hi)
-{
-    double *x0 = collapse(COLUMN, walls, nwalls, 0);
-    double *a = collapse(COLUMN, walls, nwalls, steps);
-    double *b = collapse(COLUMN, periodic, nperiodic, steps);
-    double worst = 0, moved = 0;
-    int64_t i;
-    for (i = 0; i < 3 * n; i++) {
-        worst = fmax(worst, fabs(a[i] - b[i]));
-        moved = fmax(moved, fabs(a[i] - x0[i]));
-    }
-    printf("  %d-D: layouts differ by %.3g m, particles moved %.3g m\n", dim,
-           worst, moved);
-    assert_true(moved > moved_min);
-    assert_true(worst < 1e-9);
-    for (i = 0; i < n; i++) {
-        assert_true(a[3 * i] > lo && a[3 * i] < hi);
-        if (dim == 3)
-            assert_true(a[3 * i + 2] > lo && a[3 * i + 2] < hi);
-    }
-    free(a);
-    free(b);
-    free(x0);
-}
-
-/* The two pair layouts compute the same solve. Without a periodic axis
-** the pairs hold only f_ij and x_ij comes from the positions (compact);
-** with one they hold grad W_ij (full). A column 20 x 20 in the middle of a
-** tank 60 spacings wide collapses to both sides for 30 steps of 2e-3 s;
-** its particles stay 8 spacings from the side walls (beyond their 2.2
-** spacings of support) and 26 from their periodic images, so walls or a
-** periodic x give the same physics, and the positions agree to rounding
-** (the grids sum in different orders): within 1e-9 m of each other, while
-** the column moves them by up to 3 cm. The same in 3-D, a column 10 x 10
-** x 10 in a tank 30 wide and deep, with x and z periodic (its particles
-** 8 spacings from the walls, 18 from their images). */
+/* The two pair layouts compute the same solve. In 3-D without a periodic
+** axis the pairs hold only f_ij and x_ij comes from the positions
+** (compact); with one they hold grad W_ij (full). A column 10 x 10 x 10
+** in the middle of a tank 30 spacings wide and deep collapses to all
+** sides for 20 steps of 2e-3 s; its particles stay 8 spacings from the
+** side walls (beyond their 2.2 spacings of support) and 18 from their
+** periodic images, so walls or periodic x and z give the same physics,
+** and the positions agree to rounding (the grids sum in different
+** orders): within 1e-9 m of each other, while the column moves them by
+** up to 8 mm. */
 static void test_iisph_pair_layouts(void **state)
 {
-    static const char *const wide[] = {
-        "container.max=0.6 0.3", "fluid_block.min=0.2 0",
-        "fluid_block.max=0.4 0.2"};
-    static const char *const wide_x[] = {
-        "container.max=0.6 0.3", "fluid_block.min=0.2 0",
-        "fluid_block.max=0.4 0.2", "container.periodic=x"};
     static const char *const cube[] = {
         "simulation.dimension=3", "simulation.gravity=0 -9.81 0",
         "container.min=0 0 0", "container.max=0.3 0.2 0.3",
@@ -361,10 +322,27 @@ static void test_iisph_pair_layouts(void **state)
         "container.min=0 0 0", "container.max=0.3 0.2 0.3",
         "fluid_block.min=0.1 0 0.1", "fluid_block.max=0.2 0.1 0.2",
         "container.periodic=x z"};
+    double *x0, *a, *b, worst = 0, moved = 0;
+    int64_t i;
     (void)state;
-    compare_layouts(2, wide, 3, wide_x, 4, 30, 400, 0.01, 0.08, 0.52);
-    compare_layouts(3, cube, 6, cube_xz, 7, 20, 1000, 0.005, 0.08,
-                    0.22);
+    x0 = collapse(COLUMN, cube, 6, 0);
+    a = collapse(COLUMN, cube, 6, 20);
+    b = collapse(COLUMN, cube_xz, 7, 20);
+    for (i = 0; i < 3 * 1000; i++) {
+        worst = fmax(worst, fabs(a[i] - b[i]));
+        moved = fmax(moved, fabs(a[i] - x0[i]));
+    }
+    printf("layouts differ by %.3g m, particles moved %.3g m\n", worst,
+           moved);
+    assert_true(moved > 0.005);
+    assert_true(worst < 1e-9);
+    for (i = 0; i < 1000; i++) {
+        assert_true(a[3 * i] > 0.08 && a[3 * i] < 0.22);
+        assert_true(a[3 * i + 2] > 0.08 && a[3 * i + 2] < 0.22);
+    }
+    free(a);
+    free(b);
+    free(x0);
 }
 
 /* An allocator that fails while *ud is set. */
