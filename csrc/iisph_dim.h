@@ -28,16 +28,16 @@
 ** i, pairs pair_start[i] .. pair_start[i+1] - 1, in the grid's order), and
 ** the two passes of every round read the list instead of searching cells.
 **
-** Included with DIM and PAIRS_COMPACT 0 or 1 (PNAME(f) is f_full_2d,
-** f_compact_3d, ...). Full pairs store grad_i W_ij = f_ij x_ij; compact
-** pairs store only the factor f_ij = G (dW/dq)/(alpha r) and take x_ij =
-** x_i - x_j from the positions, which do not move during the solve: the
-** same numbers from a third of the pair memory. iisph.c uses them in 3-D
-** without a periodic axis (with one, x_ij may be an image's): there they
-** took the dam break of the bench from 1482 to 946 bytes a particle for
-** 4 % more instructions (the gathers of x_j) and time; in 2-D they took
-** 466 to 365 bytes for 19 % more instructions and about 20 % more time,
-** so 2-D keeps full pairs.
+** Included with DIM and PAIRS_COMPACT 0 or 1 (1 only in 3-D; PNAME(f) is
+** f_full_2d, f_full_3d or f_compact_3d). Full pairs store grad_i W_ij =
+** f_ij x_ij; compact pairs store only the factor f_ij = G (dW/dq)/(alpha
+** r) and take x_ij = x_i - x_j from the positions, which do not move
+** during the solve: the same numbers from a third of the pair memory.
+** iisph.c uses them in 3-D without a periodic axis (with one, x_ij may be
+** an image's): there they took the dam break of the bench from 1482 to
+** 946 bytes a particle for 4 % more instructions (the gathers of x_j) and
+** time; in 2-D they took 466 to 365 bytes for 19 % more instructions and
+** about 20 % more time, so 2-D keeps full pairs.
 */
 #include "dim.h"
 
@@ -48,22 +48,18 @@
 #undef GY
 #undef GZ
 #if PAIRS_COMPACT
+#if DIM != 3
+#error "compact pairs are instantiated for 3-D only"
+#endif
 #define PNAME(name) NAME(name##_compact)
 #define GX(k, j) (pf[k] * (qi0 - q0[j]))
 #define GY(k, j) (pf[k] * (qi1 - q1[j]))
 #define GZ(k, j) (pf[k] * (qi2 - q2[j]))
-#if DIM == 3
 #define PAIR_LOCALS                                                     \
     const sph_real *restrict pf = w->pair_g[0];                         \
     const sph_real *restrict q0 = w->x[0], *restrict q1 = w->x[1],      \
                    *restrict q2 = w->x[2]
 #define PAIR_I(i) const sph_real qi0 = q0[i], qi1 = q1[i], qi2 = q2[i]
-#else
-#define PAIR_LOCALS                                                     \
-    const sph_real *restrict pf = w->pair_g[0];                         \
-    const sph_real *restrict q0 = w->x[0], *restrict q1 = w->x[1]
-#define PAIR_I(i) const sph_real qi0 = q0[i], qi1 = q1[i]
-#endif
 #else
 #define PNAME(name) NAME(name##_full)
 #define GX(k, j) (g0[k])
@@ -81,9 +77,10 @@
 #endif
 
 /* Stores the fluid neighbours j of particle i in segments fs and their
-** grad W_ij (full) or f_ij (compact) from slot k on. A pair is a neighbour when 0 < |x_ij| < 2h
-** (j = i and coincident particles add nothing to any sum); the count pass
-** below tests the same condition on the same numbers. */
+** grad W_ij (full) or f_ij (compact) from slot k on. A pair is a
+** neighbour when 0 < |x_ij| < 2h (j = i and coincident particles add
+** nothing to any sum); the count pass below tests the same condition on
+** the same numbers. */
 static inline void PNAME(iisph_pairs)(sph_world *w, int32_t i,
                                       const sph_segment *fs, int32_t nfs,
                                       int64_t k)
