@@ -30,3 +30,29 @@ def test_hydrostatic_short():
     assert abs(m["slope"] - 1) <= 0.03, m["slope"]
     assert abs(m["excess"] / m["excess_eos"] - 1) <= 0.05
     assert abs(m["wall"] - 1) <= 1e-3
+
+
+def test_tall_wall_energy():
+    """The column beside the 2 m wall of dam_break_2d_1m.ini (narrowed to
+    0.5 m, dx = 5 mm: 40 000 particles, to t = 0.03 s). With viscosity and
+    the energy-consistent wall force the total energy (kinetic + potential
+    + internal, as in case 4) can only fall: it never rises above its start
+    by 1e-4 of the energy the collapse can release, 0.75 M g (the column
+    2 m high, settled 0.5 m deep over the 2 m floor). The report's mirrored
+    wall, the control, pumps energy in: at this size a jet forms along the
+    wall (7.7 m/s at t = 0.024 s, against 1 m/s in the collapse), which
+    made the shipped scene use the conservative wall."""
+    import case_conservation as cons
+    from common import G, SCENES
+    scene = SCENES / "dam_break_2d_1m.ini"
+    size = ["simulation.spacing=0.005", "simulation.end_time=0.03",
+            "fluid_block.max=0.5 2", "container.max=2 2.5"]
+    release = 0.75 * (1000 * 0.5 * 2) * G
+    gain = {}
+    for wall in ("conservative", "mirrored"):
+        r = cons.run(scene, [*size, f"fluid.boundary_pressure={wall}"], 0,
+                     every=10)
+        assert r["status"] == "ran to the end"
+        gain[wall] = (r["E"].max() - r["E"][0]) / release
+    assert gain["conservative"] <= 1e-4, gain
+    assert gain["mirrored"] >= 1e-3, gain  # the control: the test can see it
