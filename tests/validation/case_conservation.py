@@ -106,7 +106,11 @@ The fluid's momentum changes only through gravity and the walls: the
 symmetric pressure term (2.7) is antisymmetric pair by pair, so
 P(t) - P(0) - sum dt (M g + F_wall) stays at rounding level (largest
 {cons['worst_p']:.1e} of M g t; {mirr['worst_p']:.1e} with the mirrored
-walls). Energy E = kinetic + potential + internal (sum m int p/rho^2 drho,
+walls). The viscosity (2.8) is left out here because it weighs a pair by
+m_j/rho_j: its pair forces are opposite only where rho_i = rho_j, so with
+viscosity the balance holds to the density differences (8e-6 of M g t in
+the 40 000-particle column of `test_validation_fast.py`), not to rounding.
+Energy E = kinetic + potential + internal (sum m int p/rho^2 drho,
 the energy of the clamped state equation) is compared with the energy
 available at the start (kinetic plus potential above rest).
 
