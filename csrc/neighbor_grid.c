@@ -100,6 +100,118 @@ void sph__grid_sort(const sph_grid *g, int32_t n, const int32_t *key,
     cell_start[0] = 0;
 }
 
+/* ---- the parallel sort of a grid sorted one step before -------------- */
+
+/* A chunk of the parallel sort: it owns cells [lo, hi) and finds their
+** points among the indices [first, last) of the last order. */
+typedef struct sort_chunk {
+    int64_t lo, hi;
+    int32_t first, last;
+    int32_t count; /* its points found */
+    int32_t base;  /* points in the cells before lo */
+} sort_chunk;
+
+/* Work of cells [0, c): a cell costs about a third of a point. */
+static int64_t sort_weight(const int32_t *cell_start, int64_t c)
+{
+    return c + 3 * (int64_t)cell_start[c];
+}
+
+/* Cells into chunks of equal work, with each chunk's index window: the
+** points whose last cell lay within reach cells of its own (cell_start is
+** the last sort's, so cell_start[c] is the first index of cell c then). */
+static void sort_chunks(const sph_grid *g, const int32_t *cell_start,
+                        int32_t count, sort_chunk *ch)
+{
+    const int64_t ncells = g->ncells;
+    /* a point that moved at most one cell along each axis changed its cell
+       index by at most 1 + nx (2-D), 1 + nx + nx ny (3-D): cells are
+       numbered x fastest */
+    const int64_t reach =
+        1 + (int64_t)g->n[0] * (1 + (g->dim == 3 ? (int64_t)g->n[1] : 0));
+    const int64_t total = sort_weight(cell_start, ncells);
+    int32_t k;
+    for (k = 0; k < count; k++) {
+        /* the first cell whose work before it reaches k / count of all */
+        int64_t target = total * k / count;
+        int64_t a = 0, b = ncells;
+        while (a < b) {
+            int64_t m = a + (b - a) / 2;
+            if (sort_weight(cell_start, m) < target)
+                a = m + 1;
+            else
+                b = m;
+        }
+        ch[k].lo = k == 0 ? 0 : a;
+        if (k > 0)
+            ch[k - 1].hi = ch[k].lo;
+    }
+    ch[count - 1].hi = ncells;
+    for (k = 0; k < count; k++) {
+        int64_t lo = ch[k].lo - reach, hi = ch[k].hi + reach;
+        ch[k].first = cell_start[lo > 0 ? lo : 0];
+        ch[k].last = cell_start[hi < ncells ? hi : ncells];
+    }
+}
+
+int sph__grid_sort_near(const sph_grid *g, int32_t n, const int32_t *key,
+                        int32_t *cell_start, int32_t *order, int32_t threads)
+{
+    sort_chunk ch[SPH_SORT_CHUNKS];
+    int32_t count = threads < SPH_SORT_CHUNKS ? threads : SPH_SORT_CHUNKS;
+    int32_t k, found = 0;
+    if (count < 2 || cell_start[g->ncells] != n)
+        return 0;
+    sort_chunks(g, cell_start, count, ch);
+    /* counts into cell_start[c] of each chunk's own cells */
+    SPH_OMP(parallel for num_threads(threads) schedule(static))
+    for (k = 0; k < count; k++) {
+        sort_chunk *q = &ch[k];
+        int32_t i, m = 0;
+        int64_t cc;
+        for (cc = q->lo; cc < q->hi; cc++)
+            cell_start[cc] = 0;
+        for (i = q->first; i < q->last; i++) {
+            int64_t ck = key[i];
+            if (ck >= q->lo && ck < q->hi) {
+                cell_start[ck]++;
+                m++;
+            }
+        }
+        q->count = m;
+    }
+    for (k = 0; k < count; k++) {
+        ch[k].base = found;
+        found += ch[k].count;
+    }
+    if (found != n) {
+        /* a point moved farther than reach (or across a periodic boundary
+           of the slowest axis, y in 2-D, z in 3-D): cell_start no longer
+           holds the last sort's starts, the serial sort rebuilds it */
+        sph__grid_sort(g, n, key, cell_start, order);
+        return 2;
+    }
+    /* each cell's end, then the points from the last down, each cell's
+       end moving down to its start: stable, with the starts in place */
+    SPH_OMP(parallel for num_threads(threads) schedule(static))
+    for (k = 0; k < count; k++) {
+        const sort_chunk *q = &ch[k];
+        int32_t i, run = q->base;
+        int64_t cc;
+        for (cc = q->lo; cc < q->hi; cc++) {
+            run += cell_start[cc];
+            cell_start[cc] = run;
+        }
+        for (i = q->last - 1; i >= q->first; i--) {
+            int64_t ck = key[i];
+            if (ck >= q->lo && ck < q->hi)
+                order[--cell_start[ck]] = i;
+        }
+    }
+    cell_start[g->ncells] = n;
+    return 1;
+}
+
 /* Wraps cell coordinate c on axis a; returns 0 when it is off a
 ** non-periodic grid. *shift gets the image offset. */
 static int wrap(const sph_grid *g, int32_t a, int32_t c, int32_t *out,

@@ -49,6 +49,18 @@ SPH_INTERNAL void sph__grid_keys(const sph_grid *g, int32_t n,
 SPH_INTERNAL void sph__grid_sort(const sph_grid *g, int32_t n,
                                  const int32_t *key, int32_t *cell_start,
                                  int32_t *order);
+/* The sort above, in parallel, for points that were sorted by the same
+** grid one step before and have moved at most one cell along each axis
+** since: cell_start on entry is that sort's. Each of up to threads chunks
+** owns a range of cells and collects their points from the index range
+** the last order held them in. The result is sph__grid_sort's, for any
+** thread count. Returns 1 when sorted so, 2 when a point had moved
+** farther and it fell back on sph__grid_sort, 0 (nothing done) for
+** threads < 2 or a cell_start that does not count n points. */
+#define SPH_SORT_CHUNKS 256
+SPH_INTERNAL int sph__grid_sort_near(const sph_grid *g, int32_t n,
+                                     const int32_t *key, int32_t *cell_start,
+                                     int32_t *order, int32_t threads);
 /* The neighbour ranges of cell (from binned cell_start) into seg; returns
 ** their count. Empty ranges are left out. */
 SPH_INTERNAL int32_t sph__grid_segments(const sph_grid *g,

@@ -322,7 +322,11 @@ static void bin_fluid(sph_world *w)
     int32_t i, a, *t;
     sph__grid_keys(&w->grid, n, (const sph_real *const *)w->x, w->key,
                    w->threads);
-    sph__grid_sort(&w->grid, n, w->key, w->cell_start, w->order);
+    /* the fluid was sorted by the same grid a step before (or, at the
+       start, not at all: the parallel sort declines) */
+    if (!sph__grid_sort_near(&w->grid, n, w->key, w->cell_start, w->order,
+                             w->threads))
+        sph__grid_sort(&w->grid, n, w->key, w->cell_start, w->order);
     for (a = 0; a < w->p.dim; a++) {
         gather(w, &w->x[a]);
         gather(w, &w->v[a]);

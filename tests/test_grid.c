@@ -161,6 +161,88 @@ static void test_grid_periodic(void **state)
     check_cloud(&c3);
 }
 
+/* Sorts c serially, takes its points into that order, moves each by up to
+** move cells along each axis (kept in the box) and checks that the
+** parallel sort of the moved points gives the serial sort's order and
+** starts for several chunk counts; returns what it returned for the
+** most chunks (256). */
+static int check_sort_near(cloud *c, double move, unsigned seed)
+{
+    sph_grid g;
+    const int32_t threads[] = {2, 3, 8, 300};
+    int32_t *key = malloc((size_t)c->n * sizeof *key);
+    int32_t *order = malloc((size_t)c->n * sizeof *order);
+    int32_t *ref = malloc((size_t)c->n * sizeof *ref);
+    int32_t *start, *ref_start, *cs;
+    sph_real *sx[3];
+    int i, a, t, rc = -1;
+    size_t cells;
+
+    assert_int_equal(sph__grid_init(&g, c->dim, c->lo, c->hi, c->radius,
+                                    c->periodic), 0);
+    cells = (size_t)g.ncells + 1;
+    start = malloc(cells * sizeof *start);
+    ref_start = malloc(cells * sizeof *start);
+    cs = malloc(cells * sizeof *start);
+    sph__grid_keys(&g, c->n, (const sph_real *const *)c->x, key, 1);
+    sph__grid_sort(&g, c->n, key, start, order);
+    for (a = 0; a < 3; a++) {
+        sx[a] = calloc((size_t)c->n, sizeof(sph_real));
+        for (i = 0; a < c->dim && i < c->n; i++) {
+            double v = (double)c->x[a][order[i]] +
+                       move * g.cell[a] * (next(&seed) / 8388608.0 - 1.0);
+            v = v < c->lo[a] ? c->lo[a] : v > c->hi[a] ? c->hi[a] : v;
+            sx[a][i] = (sph_real)v;
+        }
+    }
+    sph__grid_keys(&g, c->n, (const sph_real *const *)sx, key, 1);
+    sph__grid_sort(&g, c->n, key, ref_start, ref);
+    for (t = 0; t < 4; t++) {
+        memcpy(cs, start, cells * sizeof *cs);
+        rc = sph__grid_sort_near(&g, c->n, key, cs, order, threads[t]);
+        /* within a cell's move every chunk finds its points; farther,
+           wide windows may still hold them, the narrow ones do not */
+        assert_true(move < 1.0 ? rc == 1 : rc == 1 || rc == 2);
+        assert_memory_equal(order, ref, (size_t)c->n * sizeof *ref);
+        assert_memory_equal(cs, ref_start, cells * sizeof *cs);
+    }
+    /* one thread, or starts that do not count the points: declined */
+    memcpy(cs, start, cells * sizeof *cs);
+    assert_int_equal(sph__grid_sort_near(&g, c->n, key, cs, order, 1), 0);
+    cs[g.ncells] = 0;
+    assert_int_equal(sph__grid_sort_near(&g, c->n, key, cs, order, 2), 0);
+    for (a = 0; a < 3; a++) {
+        free(sx[a]);
+        free(c->x[a]);
+    }
+    free(key);
+    free(order);
+    free(ref);
+    free(start);
+    free(ref_start);
+    free(cs);
+    return rc;
+}
+
+/* The parallel sort gives the serial one's result: in parallel after
+** moves of up to one cell, by the fallback after moves of three. */
+static void test_grid_sort_near(void **state)
+{
+    cloud c2 = {2, N_POINTS, {-1.3, -0.45, 0}, {0.7, 0.35, 0}, 0.04,
+                {0, 0, 0}, {NULL, NULL, NULL}};
+    cloud c3 = {3, N_POINTS, {-0.5, -0.25, -0.4}, {0.1, 0.2, 0.0}, 0.05,
+                {0, 0, 0}, {NULL, NULL, NULL}};
+    (void)state;
+    fill(&c2, 7u, c2.radius);
+    assert_int_equal(check_sort_near(&c2, 0.99, 1u), 1);
+    fill(&c2, 7u, c2.radius);
+    assert_int_equal(check_sort_near(&c2, 3.0, 2u), 2);
+    fill(&c3, 11u, c3.radius);
+    assert_int_equal(check_sort_near(&c3, 0.99, 3u), 1);
+    fill(&c3, 11u, c3.radius);
+    assert_int_equal(check_sort_near(&c3, 3.0, 4u), 2);
+}
+
 /* Fewer than 3 cells along a periodic axis would visit a cell twice. */
 static void test_grid_periodic_too_short(void **state)
 {
@@ -179,6 +261,7 @@ int main(void)
         cmocka_unit_test(test_grid_3d_negative),
         cmocka_unit_test(test_grid_periodic),
         cmocka_unit_test(test_grid_periodic_too_short),
+        cmocka_unit_test(test_grid_sort_near),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
