@@ -2,10 +2,10 @@
 ** neighbor_grid.h - uniform-grid neighbour search (report 2.2): cells of
 ** edge >= the support radius, particles binned by a counting sort into one
 ** contiguous order plus a cell start array (in parallel over ranges of
-** cells when the points were sorted so a step before). A particle's neighbours lie in
-** the 3^d cells around its own; with cells numbered x fastest, the three
-** cells of a row are contiguous, so a neighbourhood is a few index ranges
-** ("segments") rather than 9 or 27 cells.
+** cells when the points were sorted so a step before). A particle's
+** neighbours lie in the 3^d cells around its own; with cells numbered x
+** fastest, the three cells of a row are contiguous, so a neighbourhood is
+** a few index ranges ("segments") rather than 9 or 27 cells.
 */
 #ifndef SPH_NEIGHBOR_GRID_H
 #define SPH_NEIGHBOR_GRID_H
