@@ -99,7 +99,7 @@ venv: $(VENV)/.stamp
 
 test-python: all $(VENV)/.stamp
 	SPH_LIBRARY=$(CURDIR)/$(BUILD)/libsph.so $(VENV)/bin/python -m pytest -q \
-	    bridge/tests tests/validation
+	    bridge/tests tests/validation tests/test_readme.py
 
 # Validation against experiment and theory (QUICK=1: the CI form).
 validate: all $(VENV)/.stamp
