@@ -1,6 +1,6 @@
-"""The README's embedding example, as a C developer would take it: the C
-block of "Embedding (C)" compiled with the command beside it, from the
-repository root, against the library make built."""
+"""The README's examples as a reader would take them, from the repository
+root: the C block of "Embedding (C)" compiled with the command beside it
+against the library make built, and the Python block of "Python" run."""
 
 import pathlib
 import re
@@ -10,12 +10,17 @@ import subprocess
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
-def example():
-    """The section's C source and its compile command."""
+def section(title):
+    """The README's text under the heading title."""
     text = (ROOT / "README.md").read_text()
-    section = text.split("## Embedding (C)", 1)[1].split("\n## ", 1)[0]
-    source = re.search(r"```c\n(.*?)```", section, re.S).group(1)
-    command = re.search(r"^    (cc .*)$", section, re.M).group(1)
+    return text.split(f"## {title}\n", 1)[1].split("\n## ", 1)[0]
+
+
+def example():
+    """The embedding section's C source and its compile command."""
+    text = section("Embedding (C)")
+    source = re.search(r"```c\n(.*?)```", text, re.S).group(1)
+    command = re.search(r"^    (cc .*)$", text, re.M).group(1)
     return source, command
 
 
@@ -39,3 +44,20 @@ def test_readme_embedding_example(tmp_path):
     assert t > 0
     static = 1000 * 9.81 * 0.2 / 2e5
     assert static / 3 < err < 3 * static, err
+
+
+def test_readme_python_example(monkeypatch):
+    """The bridge example runs and leaves what it names: the dam break's
+    40 x 80 positions (x, y, z with z = 0 in 2-D) and densities near
+    rho0 = 1000 (the
+    column starts at rest at rho0; 100 steps of at most 1e-4 s do not
+    compress it by 5 %)."""
+    source = re.search(r"```python\n(.*?)```", section("Python"),
+                       re.S).group(1)
+    monkeypatch.chdir(ROOT)
+    names = {}
+    exec(compile(source, "README.md", "exec"), names)
+    xyz, rho = names["xyz"], names["rho"]
+    assert xyz.shape == (40 * 80, 3), xyz.shape
+    assert not xyz[:, 2].any()
+    assert abs(rho.mean() / 1000 - 1) < 0.05
