@@ -162,7 +162,8 @@ def case(out, quick: bool, threads: int = 0) -> Section:
                  ("IISPH, dt <= 1e-3 s", ["simulation.solver=iisph",
                                           "simulation.time_step=1e-3"])]
     sens, water = [], None
-    choice_rms = [metrics(*runs[80], Te, Ze)[2]] if 80 in runs else []
+    free = metrics(*runs[80], Te, Ze)[::2] if 80 in runs else None
+    choice_rms = [free[1]] if free else []
     for label, extra in ([] if quick else physical + modelling):
         T, Z, w = run(80, threads, extra)
         w.close()
@@ -184,9 +185,9 @@ in place of the state equation) leave the RMS error at a/h = 80 between
 the front's lead is not an artefact of the fluid's compressibility.
 Nor is it the free-slip walls: with the experiment's water (nu = 1.0e-6
 m^2/s at 20 C) at no-slip walls, the wall shear on the thin surge
-lowers the fitted speed to {water[0]:.3f} (the experiment's {espeed:.3f}),
-and the RMS error stays {water[1]:.3f}: the lead built up before T ~ 1.4
-remains."""
+lowers the fitted speed from {free[0]:.3f} to {water[0]:.3f} (the
+experiment's {espeed:.3f}) and the RMS error only from {free[1]:.3f} to
+{water[1]:.3f}: the lead built up before T ~ 1.4 remains."""
     text = f"""Column a = {A} m wide and 2a high (`scenes/dam_break_2d.ini`:
 nu = 3e-4 m^2/s, free-slip walls, c = 25 m/s) at a/h = {resolutions}.
 Front: the largest x among fluid particles with at least {NEIGHBOURS}
