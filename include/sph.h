@@ -248,7 +248,9 @@ SPH_API int32_t sph_world_threads(const sph_world *w);
 
 /*
 ** The value of a numeric scene key after overrides and defaults, e.g.
-** "simulation.end_time" or "output.frame_interval"; booleans give 0 or 1.
+** "simulation.end_time" or "output.frame_interval"; booleans give 0 or 1,
+** words their index in the key's range of sph_scene_key ("a|b|c": a 0,
+** b 1, c 2), e.g. fluid.boundary_pressure = dynamic gives 2.
 ** Keys of repeatable sections and vectors are not available here.
 */
 SPH_API int32_t sph_world_get_number(sph_world *w, const char *key,

@@ -394,3 +394,16 @@ class World:
                                                    key.encode(),
                                                    ctypes.byref(v)))
         return v.value
+
+    def word(self, key: str) -> str:
+        """A word scene key after overrides and defaults, e.g.
+        word("fluid.boundary_pressure") == "dynamic": sph_world_get_number
+        gives the word's index in the key's range ("a|b|c")."""
+        section, _, name = key.partition(".")
+        for k in scene_keys():
+            if (k["section"], k["key"]) == (section, name):
+                if k["type"] != "word":
+                    raise ValueError(f"{key}: a {k['type']} key, not a word")
+                return k["range"].split("|")[int(self.number(key))]
+        self.number(key)  # not a key: the library's error names it
+        raise ValueError(f"{key}: not a scene key")

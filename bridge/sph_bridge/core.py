@@ -1,9 +1,11 @@
 """The bridge node's logic without ROS: parameters, stepping, publishing
-pace, pause and reset, the boundary cloud once per world. The rclpy node
-(node.py) and the tests drive it with their own message family and
-publish callbacks.
+pace, pause and reset, the boundary cloud. The rclpy node (node.py) and
+the tests drive it with their own message family and publish callbacks.
 
-Each timer tick publishes the newest fluid cloud. Stepping follows the
+Each timer tick publishes the newest fluid cloud. The boundary goes once
+per world, or, with dynamic walls (fluid.boundary_pressure = dynamic),
+whose particles' density and pressure change with the fluid, with each
+new state, stamped as that state's fluid cloud. Stepping follows the
 parameters: steps_per_publish steps a tick, or with realtime_factor > 0
 as many steps as keep simulated time at realtime_factor times wall time.
 When stepping takes longer than the timer period the simulation moves to
@@ -140,9 +142,13 @@ class BridgeCore:
         self.world = World(self.params.scene_file, overrides=self.overrides,
                            threads=self.params.threads)
         self.error = None
+        # dynamic walls: the boundary's density and pressure change
+        self.boundary_live = \
+            self.world.word("fluid.boundary_pressure") == "dynamic"
         self._anchor()
         self._snapshot()
         self._boundary_due = True
+        self._boundary_step = None          # the state it was published at
 
     def _anchor(self) -> None:
         """Realtime pacing counts from here (start, reset, unpause)."""
@@ -152,8 +158,11 @@ class BridgeCore:
     def _snapshot(self) -> None:
         # the family's own copy: each tick's message takes it as it is
         data = self.family.own(self._packer.from_world(self.world))
+        walls = self.family.own(self._packer.from_world(
+            self.world, BOUNDARY)) if self.boundary_live else None
         with self._latest_lock:
-            self._latest = (self.world.time, self.world.step_count, data)
+            self._latest = (self.world.time, self.world.step_count, data,
+                            walls)
 
     def _advance(self, budget_s: float) -> None:
         """Steps per the parameters, for at most budget_s of wall time."""
@@ -192,8 +201,9 @@ class BridgeCore:
 
     def tick(self) -> None:
         """One timer callback: step (unless a worker does), then publish
-        the newest cloud, and the boundary once per world."""
-        if self._boundary_due:
+        the newest cloud, and the boundary once per world (dynamic walls:
+        with each new state)."""
+        if self._boundary_due and not self.boundary_live:
             self._publish_boundary()
         if not self.threaded:
             t0 = time.monotonic()
@@ -213,6 +223,13 @@ class BridgeCore:
             self.publish_cloud(make_cloud(self.family, latest[2], stamp,
                                           self.params.frame_id, self._fields))
             self.published += 1
+            if latest[3] is not None and latest[1] != self._boundary_step:
+                # dynamic walls: this state's boundary, with the same stamp
+                self.publish_boundary(make_cloud(
+                    self.family, latest[3], stamp, self.params.frame_id,
+                    self._fields))
+                self.boundary_published += 1
+                self._boundary_step = latest[1]
 
     def _stamp(self, sim_time: float) -> int:
         """The stamp in ns of a state at sim_time: the simulation's time

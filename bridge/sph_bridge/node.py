@@ -11,8 +11,10 @@ never), publish_clock (false: stamps from the node's clock; true: the
 simulation's time on /clock, and as the stamps). publish_rate,
 steps_per_publish, realtime_factor and frame_id may be changed while it
 runs (ros2 param set); the others are read-only. The boundary is
-published once on /sph/boundary with transient-local durability, so late
-subscribers get it. Services: ~/reset (std_srvs/Trigger) and ~/pause
+published on /sph/boundary with transient-local durability, so late
+subscribers get it: once per world, or with dynamic walls
+(fluid.boundary_pressure = dynamic) with each new state, stamped as its
+fluid cloud. Services: ~/reset (std_srvs/Trigger) and ~/pause
 (std_srvs/SetBool).
 
 All the logic is in core.BridgeCore, tested without ROS; this layer only

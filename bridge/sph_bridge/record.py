@@ -1,7 +1,9 @@
 """Recording without ROS: a rosbag2 bag (MCAP storage, metadata version 9)
 with sensor_msgs/PointCloud2 on /sph/particles (one message every --every
-steps) and the boundary once on /sph/boundary, playable with
-`ros2 bag play BAG_DIR`.
+steps) and the boundary on /sph/boundary, playable with
+`ros2 bag play BAG_DIR`. The boundary is recorded once, or with dynamic
+walls (fluid.boundary_pressure = dynamic, whose particles' density and
+pressure change) with each cloud, at the same timestamp.
 
     python -m sph_bridge.record SCENE.ini BAG_DIR [--steps N | --end-time T]
         [--every K] [--set section.key=value ...] [--frame-id sph]
@@ -89,17 +91,21 @@ def record(scene, bag_dir, steps=None, end_time=None, every: int = 1,
     """Runs the scene and records it; returns the number of clouds."""
     w = World(scene, overrides=list(overrides), threads=threads)
     t_end = end_time if end_time is not None else w.number("simulation.end_time")
+    live = w.word("fluid.boundary_pressure") == "dynamic"
     try:
         with BagRecorder(bag_dir, topic=topic, frame_id=frame_id) as bag:
-            bag.write_world(w, BOUNDARY)
-            bag.write_world(w)
+            def write(first=False):
+                if first or live:
+                    bag.write_world(w, BOUNDARY)
+                bag.write_world(w)
+            write(first=True)
             while ((steps is None and w.time < t_end * (1 - 1e-12)) or
                    (steps is not None and w.step_count < steps)):
                 w.step()
                 if w.step_count % every == 0:
-                    bag.write_world(w)
+                    write()
             if w.step_count % every != 0:
-                bag.write_world(w)
+                write()
             return bag.count
     finally:
         w.close()

@@ -29,8 +29,12 @@ def test_counts_and_initial_lattice(hydro):
         np.testing.assert_allclose(x[:3, 0], [0.0025, 0.0075, 0.0125])
         assert np.all(x[:, 2] == 0)
         assert w.number("fluid.stiffness") == 2e5
+        assert w.word("fluid.boundary_pressure") == "mirrored"  # default
         s = w.stats()
         assert s.n_fluid == 800 and s.step == 0
+    for word in ("mirrored", "conservative", "dynamic"):
+        with World(hydro, overrides=[f"fluid.boundary_pressure={word}"]) as w:
+            assert w.word("fluid.boundary_pressure") == word
 
 
 def test_agrees_with_cli_after_steps(hydro, cli, tmp_path):
@@ -109,6 +113,10 @@ def test_errors_raise_with_message(hydro, tmp_path):
     with pytest.raises(SphError) as e:
         w.number("no.such")
     assert "no.such" in e.value.message
+    with pytest.raises(SphError, match="no.such"):
+        w.word("no.such")
+    with pytest.raises(ValueError, match="fluid.stiffness: a number key"):
+        w.word("fluid.stiffness")
     w.close()
     with pytest.raises(SphError):
         w.step()

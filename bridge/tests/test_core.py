@@ -1,12 +1,15 @@
 """The node's logic without ROS (core.BridgeCore), with rosbags' message
 classes as the message family: parameters, steps per publish, realtime
-pacing, pause and reset, the boundary once per world, the worker thread."""
+pacing, pause and reset, the boundary (once per world, or with each new
+state for dynamic walls), the worker thread."""
 
 import dataclasses
 import time
 
+import numpy as np
 import pytest
 
+from sph_bridge.binding import BOUNDARY
 from sph_bridge.core import BridgeCore, BridgeParams
 from sph_bridge.pointcloud import rosbags_family, unpack
 
@@ -16,7 +19,7 @@ class Sink:
         self.clouds, self.boundaries = [], []
 
 
-def make(scene, **kw):
+def make(scene, overrides=(), **kw):
     """A core on one thread: on a busy machine OpenMP threads that share
     cores with other work make a step's time unpredictable."""
     kw.setdefault("threads", 1)
@@ -24,7 +27,8 @@ def make(scene, **kw):
     stamp = iter(range(10**9, 10**12, 10**6))
     core = BridgeCore(BridgeParams(scene_file=str(scene), **kw),
                       rosbags_family(), sink.clouds.append,
-                      sink.boundaries.append, clock=lambda: next(stamp))
+                      sink.boundaries.append, clock=lambda: next(stamp),
+                      overrides=overrides)
     return core, sink
 
 
@@ -96,6 +100,47 @@ def test_steps_per_publish_and_boundary_once(hydro):
               for c in sink.clouds]
     assert stamps == sorted(stamps)
     core.stop()
+
+
+def test_dynamic_walls_boundary_with_each_state(hydro):
+    """With dynamic walls the boundary particles' density and pressure
+    change with the fluid: the boundary goes with each new state, stamped
+    as its fluid cloud, holding that state's values; not again while
+    paused (the latched one is still the newest); after a reset the new
+    world's. Mirrored walls: once per world (the test above)."""
+    core, sink = make(hydro, ["fluid.boundary_pressure=dynamic"],
+                      steps_per_publish=7, threaded="never",
+                      publish_rate=1.0)
+    assert core.boundary_live
+    pressures = []
+    for _ in range(3):
+        core.tick()
+        pressures.append(core.world.pressures(BOUNDARY))
+    assert len(sink.boundaries) == len(sink.clouds) == 3
+    assert [b.header.stamp for b in sink.boundaries] == \
+        [c.header.stamp for c in sink.clouds]
+    for b, p in zip(sink.boundaries, pressures):
+        pts = unpack(b.data)
+        assert len(pts) == core.world.boundary_count
+        assert np.array_equal(pts["pressure"], p.astype(np.float32))
+    # the walls under the fluid are pressed (the bare walls' pressure is
+    # clamped to 0), and the values move between states
+    assert pressures[-1].max() > 0
+    assert not np.array_equal(pressures[0], pressures[-1])
+    core.set_paused(True)
+    core.tick()
+    assert len(sink.boundaries) == 3 and len(sink.clouds) == 4
+    core.set_paused(False)
+    ok, _ = core.reset()
+    assert ok and core.boundary_live
+    core.tick()
+    assert len(sink.boundaries) == 4
+    assert np.array_equal(unpack(sink.boundaries[-1].data)["pressure"],
+                          core.world.pressures(BOUNDARY).astype(np.float32))
+    core.stop()
+    mirrored, _ = make(hydro)
+    assert not mirrored.boundary_live
+    mirrored.stop()
 
 
 def test_publish_clock_stamps_with_sim_time(hydro):

@@ -365,6 +365,33 @@ def test_boundary_reaches_late_subscriber(bridge):
     assert np.array_equal(pts["x"], xb[:, 0].astype(np.float32))
 
 
+def test_dynamic_walls_boundary_follows(bridge, hydro, tmp_path):
+    """Dynamic walls: the boundary goes with each new state, stamped as
+    its fluid cloud, so a subscriber can pair the two clouds by stamp; a
+    transient-local subscriber that joins late gets the newest one."""
+    scene = tmp_path / "dynamic.ini"
+    scene.write_text(hydro.read_text().replace(
+        "[fluid]\n", "[fluid]\nboundary_pressure = dynamic\n"))
+    node, probe, ex = bridge(scene=str(scene), publish_rate=50.0,
+                             steps_per_publish=3, reliability="reliable")
+    clouds, walls = [], []
+    probe.create_subscription(PointCloud2, "/sph/particles", clouds.append,
+                              _qos(reliable=True, depth=100))
+    # the clouds' reader matched (reliable: it misses none from now on),
+    # then the boundary's joins late
+    assert spin_until(ex, lambda: clouds)
+    probe.create_subscription(PointCloud2, "/sph/boundary", walls.append,
+                              _qos(reliable=True, latched=True))
+    assert spin_until(ex, lambda: len(walls) >= 3)  # static walls: one
+    assert node.core.boundary_live
+    stamps = {(c.header.stamp.sec, c.header.stamp.nanosec) for c in clouds}
+    assert all((b.header.stamp.sec, b.header.stamp.nanosec) in stamps
+               for b in walls)
+    pts = np.frombuffer(bytes(walls[-1].data), dtype=POINT_DTYPE)
+    assert len(pts) == node.core.world.boundary_count
+    assert pts["pressure"].max() > 0        # pressed by the fluid
+
+
 def test_services_pause_and_reset(bridge):
     node, probe, ex = bridge(publish_rate=50.0, steps_per_publish=3)
     pause = probe.create_client(SetBool, "/sph_bridge/pause")

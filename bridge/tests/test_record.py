@@ -72,6 +72,37 @@ def test_mcap_reader(bag):
             assert [f.name for f in decoded.fields][:3] == ["x", "y", "z"]
 
 
+def test_dynamic_walls_boundary_with_each_cloud(hydro, tmp_path):
+    """Dynamic walls: a boundary message beside each cloud, at its
+    timestamp, holding the boundary pressures of that step (as a world
+    stepped the same way gives them)."""
+    from rosbags.rosbag2 import Reader
+    from rosbags.typesys import Stores, get_typestore
+
+    from sph_bridge.binding import BOUNDARY, World
+    ts = get_typestore(Stores.ROS2_JAZZY)
+    dyn = ["fluid.boundary_pressure=dynamic"]
+    n = record(hydro, tmp_path / "bag", steps=STEPS, every=EVERY,
+               overrides=dyn)
+    with Reader(tmp_path / "bag") as r:
+        got = {}
+        for conn, t, raw in r.messages():
+            got.setdefault(conn.topic, []).append(
+                (t, ts.deserialize_cdr(raw, conn.msgtype)))
+    clouds, walls = got["/sph/particles"], got["/sph/boundary"]
+    assert len(clouds) == len(walls) == n == STEPS // EVERY + 1
+    assert [t for t, _ in walls] == [t for t, _ in clouds]
+    with World(hydro, overrides=dyn) as w:
+        want = [w.pressures(BOUNDARY)]
+        for _ in range(STEPS // EVERY):
+            w.step(EVERY)
+            want.append(w.pressures(BOUNDARY))
+    for (_, msg), p in zip(walls, want):
+        assert np.array_equal(unpack(msg.data)["pressure"],
+                              p.astype(np.float32))
+    assert want[-1].max() > 0 and not np.array_equal(want[0], want[-1])
+
+
 def test_cli_refuses_existing(hydro, tmp_path, capsys):
     (tmp_path / "exists").mkdir()
     assert main([str(hydro), str(tmp_path / "exists"), "--steps", "1"]) == 2
