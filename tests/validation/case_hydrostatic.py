@@ -46,29 +46,96 @@ def measure(w):
                 slope_inner=side["inner"], excess=rho_floor / rho0 - 1,
                 excess_eos=rho0 * G * H / k,
                 wall=s.wall_force[1] / (s.total_mass * G), H=H, y=y, p=p,
+                near_share=float(np.mean(near)),
                 ke=s.kinetic_energy, n=int(np.sum(sel)), rho0=rho0)
 
 
 WALLS = ("mirrored", "conservative", "dynamic")
 
 
-def column_3d(wall: str, threads: int = 0, extra=()):
-    """The slope of the pressure over rho0 g in the settled 3-D column
-    (scenes/hydrostatic_3d.ini), fitted as in 2-D (4 spacings above the
-    floor, 6 below the surface), and the walls' share of the weight."""
+# the 3-D column's spacings [m]: the scene's (10 x 20 x 10 particles),
+# and half of it (20 x 40 x 20), where the side walls' rows are fewer
+SPACINGS_3D = (0.01, 0.005)
+
+
+def column_3d(wall: str, dx: float, threads: int = 0):
+    """The settled 3-D column (tests/validation/scenes/hydrostatic_3d.ini)
+    at spacing dx: the slope of the pressure over rho0 g, fitted as in 2-D
+    (4 spacings above the floor, 6 below the surface), over all particles,
+    those within 3 spacings of a side wall and the others; and the walls'
+    share of the weight."""
     w = World(VSCENES / "hydrostatic_3d.ini",
-              overrides=[f"fluid.boundary_pressure={wall}", *extra],
-              threads=threads)
+              overrides=[f"fluid.boundary_pressure={wall}",
+                         f"simulation.spacing={dx}"], threads=threads)
     w.run_until(w.number("simulation.end_time"))
-    dx = w.number("simulation.spacing")
     rho0 = w.number("fluid.density")
-    y, p = w.positions()[:, 1], w.pressures()
+    x, p = w.positions(), w.pressures()
+    y = x[:, 1]
     top = np.sort(y)[-5:].mean()
     sel = (y > 4 * dx) & (y < top - 6 * dx)
+    near = np.zeros(len(y), bool)
+    for axis in (0, 2):                      # the side walls: x and z
+        near |= (x[:, axis] < 3 * dx) | (x[:, axis] > 0.1 - 3 * dx)
+    slope = {k: -linear_fit(y[m], p[m])[0] / (rho0 * G)
+             for k, m in (("all", sel), ("near", sel & near),
+                          ("inner", sel & ~near))}
     s = w.stats()
+    slope["wall"] = s.wall_force[1] / (s.total_mass * G)
+    slope["n"] = w.fluid_count
+    slope["near_share"] = float(np.mean(near))
     w.close()
-    return (-linear_fit(y[sel], p[sel])[0] / (rho0 * G),
-            s.wall_force[1] / (s.total_mass * G))
+    return slope
+
+
+def results_3d(col3) -> list:
+    """The 3-D columns' lines: at the finer spacing the mirrored and the
+    dynamic walls are held to the 2-D criterion; the rest is reported."""
+    out = []
+    for (wall, dx), c in col3.items():
+        judged = dx == SPACINGS_3D[-1] and wall != "conservative"
+        figure = f"3-D, {dx * 1e3:g} mm: dp/dy / (rho0 g), {wall}"
+        if judged:
+            out.append(Result("hydrostatic", figure, c["all"], "1 +- 2 %",
+                              abs(c["all"] - 1) <= 0.02))
+        else:
+            out.append(Result("hydrostatic", figure + " (extra)", c["all"],
+                              f"side walls {c['near']:.4f}", None))
+    return out
+
+
+def text_3d(col3, m) -> str:
+    """The report's paragraph and table on the 3-D columns (m: the 2-D
+    column's measure, for its share of particles beside the walls)."""
+    coarse = col3[("mirrored", SPACINGS_3D[0])]
+    fine = col3[("conservative", SPACINGS_3D[-1])]
+    within = {dx: ", ".join(w for w in WALLS
+                            if abs(col3[(w, dx)]["all"] - 1) <= 0.02)
+              or "none" for dx in SPACINGS_3D}
+    table = "\n".join(
+        f"| {dx * 1e3:g} mm | {c['n']} | {wall} | {c['all']:.4f} | "
+        f"{c['near']:.4f} | {c['inner']:.4f} | {c['wall']:.4f} |"
+        for (wall, dx), c in col3.items())
+    mm = " and ".join(f"{dx * 1e3:g}" for dx in SPACINGS_3D)
+    return f"""
+In 3-D (`tests/validation/scenes/hydrostatic_3d.ini`: a column 0.1 m
+wide and deep, 0.2 m high, h = 1.1 dx, 3 layers, settled for 2 s) at
+dx = {mm} mm, fitted as in 2-D; "side" is the particles within 3
+spacings of a side wall, "inner" the others:
+
+| dx | particles | wall | dp/dy / (rho0 g) | side | inner | wall / weight |
+|---|---|---|---|---|---|---|
+{table}
+
+The coarse column is mostly wall rows: four side walls surround it, and
+{coarse['near_share']:.0%} of its particles are within 3 spacings of one
+(in the 2-D column {m['near_share']:.0%}), against
+{fine['near_share']:.0%} at {SPACINGS_3D[-1] * 1e3:g} mm. Within 1 +- 2 % of rho0 g
+at {SPACINGS_3D[0] * 1e3:g} mm: {within[SPACINGS_3D[0]]}; at
+{SPACINGS_3D[-1] * 1e3:g} mm: {within[SPACINGS_3D[-1]]} (the mirrored and the
+dynamic walls are held to it there). The conservative wall's pull stays
+beside the side walls, as in 2-D: at {SPACINGS_3D[-1] * 1e3:g} mm its slope there
+is {fine['near']:.4f}, inside {fine['inner']:.4f}.
+"""
 
 
 def implicit(t_end: float, threads: int = 0):
@@ -216,7 +283,8 @@ def case(out, quick: bool, threads: int = 0) -> Section:
     w = settle(1.0, t_end, threads, ["fluid.boundary_pressure=dynamic"])
     md1 = measure(w)
     w.close()
-    col3 = {} if quick else {wall: column_3d(wall, threads) for wall in WALLS}
+    col3 = {} if quick else {(wall, dx): column_3d(wall, dx, threads)
+                             for dx in SPACINGS_3D for wall in WALLS}
     i_slope, i_wall, i_iters = implicit(t_end, threads)
     step_rows, step_lam, step_safety = implicit_step_study(out, quick,
                                                            threads)
@@ -250,9 +318,7 @@ def case(out, quick: bool, threads: int = 0) -> Section:
                mc["slope"], f"side walls {mc['slope_near']:.4f}", None),
         Result("hydrostatic", "dp/dy / (rho0 g), dynamic walls (extra)",
                md["slope"], f"side walls {md['slope_near']:.4f}", None),
-        *[Result("hydrostatic", f"3-D column: dp/dy / (rho0 g), {wall} "
-                 "walls (extra)", slope, f"wall/weight {share:.4f}", None)
-          for wall, (slope, share) in col3.items()],
+        *results_3d(col3),
         Result("hydrostatic", "dp/dy / (rho0 g), iisph, dt = 7x (extra)",
                i_slope, f"wall/weight {i_wall:.4f}", None),
         Result("hydrostatic", "iisph at rest: dt_max sqrt(g H) / h, fitted "
@@ -260,16 +326,7 @@ def case(out, quick: bool, threads: int = 0) -> Section:
         Result("hydrostatic", "iisph at rest: adaptive bound / dt_max, "
                "largest", step_safety, "< 0.8", step_safety < 0.8),
     ]
-    col3_text = "" if not col3 else f"""
-In 3-D (`tests/validation/scenes/hydrostatic_3d.ini`: 10 x 20 x 10
-particles, h = 1.1 dx, 3 layers, 2 s; coarse, so the fit spans only the
-column's middle rows) the slope is {col3['mirrored'][0]:.4f} rho0 g with
-the mirrored wall, {col3['conservative'][0]:.4f} with the conservative
-one and {col3['dynamic'][0]:.4f} with the dynamic one (the 2-D
-criterion is 1 +- 2 %): the walls surround more of the fluid than in 2-D,
-so the conservative wall's pull weighs more; closest to rho0 g here:
-the {min(col3, key=lambda k: abs(col3[k][0] - 1))} wall.
-"""
+    col3_text = text_3d(col3, m) if col3 else ""
     step_table = "\n".join(
         f"| {dim}-D | {dx * 1e3:g} | {H:g} | {ratio:g} | {x:.3e} | "
         f"{dt:.3e} | {dt / x:.3f} | {b:.3e} | {b / dt:.2f} |"
