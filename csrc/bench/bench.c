@@ -17,9 +17,11 @@
 ** validated 2-D dam break (5000 particles) run to t = 0.2 s with each
 ** solver and its own adaptive step, R times; it gives steps, the median
 ** wall time and the simulated seconds per wall second (cases dam-wcsph,
-** dam-iisph; CSV: --solver-csv PATH). Named with --cases, dam3d-wcsph and
-** dam3d-iisph run the same column a deep in 3-D (16 000 particles; minutes
-** on 2 cores, so not by default).
+** dam-iisph, and dam-dynamic: wcsph with fluid.boundary_pressure = dynamic,
+** whose walls' density pass is the cost of that wall model; CSV:
+** --solver-csv PATH). Named with --cases, dam3d-wcsph and dam3d-iisph run
+** the same column a deep in 3-D (16 000 particles; minutes on 2 cores, so
+** not by default).
 */
 #define _POSIX_C_SOURCE 200809L
 
@@ -115,15 +117,17 @@ typedef struct solver_case {
     int dim;
     int cells;      /* a / h */
     const char *solver;
+    const char *wall; /* fluid.boundary_pressure */
     double time_step;
     int named_only; /* runs only when --cases names it */
 } solver_case;
 
 static const solver_case SOLVER_CASES[] = {
-    {"dam-wcsph", 2, 50, "wcsph", 1e-4, 0},
-    {"dam-iisph", 2, 50, "iisph", 1e-3, 0},
-    {"dam3d-wcsph", 3, 20, "wcsph", 1e-4, 1},
-    {"dam3d-iisph", 3, 20, "iisph", 1e-3, 1},
+    {"dam-wcsph", 2, 50, "wcsph", "mirrored", 1e-4, 0},
+    {"dam-iisph", 2, 50, "iisph", "mirrored", 1e-3, 0},
+    {"dam-dynamic", 2, 50, "wcsph", "dynamic", 1e-4, 0},
+    {"dam3d-wcsph", 3, 20, "wcsph", "mirrored", 1e-4, 1},
+    {"dam3d-iisph", 3, 20, "iisph", "mirrored", 1e-3, 1},
 };
 #define SOLVER_CASE_COUNT \
     ((int)(sizeof SOLVER_CASES / sizeof SOLVER_CASES[0]))
@@ -143,10 +147,11 @@ static void solver_scene_text(const solver_case *c, char *buf, size_t size)
              "solver = %s\n"
              "[fluid]\ndensity = 1000\nstiffness = 6.25e5\n"
              "viscosity = 3e-4\nboundary_viscosity = 0\n"
+             "boundary_pressure = %s\n"
              "[container]\nmin = 0 0%s\nmax = %.17g %.17g%s\n"
              "[fluid_block]\nmin = 0 0%s\nmax = %.17g %.17g%s\n",
-             c->dim, a / c->cells, c->time_step, c->solver, zero, 6 * a,
-             4 * a, deep, zero, a, 2 * a, deep);
+             c->dim, a / c->cells, c->time_step, c->solver, c->wall, zero,
+             6 * a, 4 * a, deep, zero, a, 2 * a, deep);
 }
 
 typedef struct row {
