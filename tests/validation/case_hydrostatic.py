@@ -76,15 +76,14 @@ def column_3d(wall: str, dx: float, threads: int = 0):
     near = np.zeros(len(y), bool)
     for axis in (0, 2):                      # the side walls: x and z
         near |= (x[:, axis] < 3 * dx) | (x[:, axis] > 0.1 - 3 * dx)
-    slope = {k: -linear_fit(y[m], p[m])[0] / (rho0 * G)
-             for k, m in (("all", sel), ("near", sel & near),
-                          ("inner", sel & ~near))}
+    out = {k: -linear_fit(y[m], p[m])[0] / (rho0 * G)
+           for k, m in (("all", sel), ("near", sel & near),
+                        ("inner", sel & ~near))}
     s = w.stats()
-    slope["wall"] = s.wall_force[1] / (s.total_mass * G)
-    slope["n"] = w.fluid_count
-    slope["near_share"] = float(np.mean(near))
+    out.update(wall=s.wall_force[1] / (s.total_mass * G), n=w.fluid_count,
+               near_share=float(np.mean(near)))
     w.close()
-    return slope
+    return out
 
 
 def results_3d(col3) -> list:
