@@ -63,18 +63,23 @@ def run(res: int, threads: int = 0, extra=(), strict=None):
     return np.array(Ts), np.array(Zs), w
 
 
-def area_kept(res: int, t_end: float, threads: int = 0) -> float:
-    """Fluid area once settled over the initial a x 2a: sum m/max(rho, rho0)
+def area_of(w) -> float:
+    """The fluid's area over the initial a x 2a: sum m/max(rho, rho0)
     (surface particles, short of neighbours, count at their rest volume)."""
+    rho0 = w.number("fluid.density")
+    m = w.stats().total_mass / w.fluid_count
+    return float(np.sum(m / np.maximum(w.densities(), rho0))) / (2 * A * A)
+
+
+def area_kept(res: int, t_end: float, threads: int = 0) -> float:
+    """The fluid's area once settled (area_of)."""
     w = World(SCENES / "dam_break_2d.ini",
               overrides=[f"simulation.spacing={A / res!r}",
                          f"simulation.end_time={t_end}"], threads=threads)
     w.run_until(t_end)
-    rho0 = w.number("fluid.density")
-    m = w.stats().total_mass / w.fluid_count
-    area = float(np.sum(m / np.maximum(w.densities(), rho0)))
+    area = area_of(w)
     w.close()
-    return area / (2 * A * A)
+    return area
 
 
 def metrics(T, Z, Te, Ze):
@@ -99,11 +104,12 @@ def metrics(T, Z, Te, Ze):
 def case(out, quick: bool, threads: int = 0) -> Section:
     resolutions = [20, 40] if quick else [40, 80, 160]
     Te, Ze = experiment()
-    runs, strict = {}, {}
+    runs, strict, flowing = {}, {}, {}
     for res in resolutions:
         strict[res] = []
         T, Z, w = run(res, threads, strict=strict[res])
         runs[res] = (T, Z)
+        flowing[res] = area_of(w)           # at T_END, the surge running
         if res == resolutions[-1]:
             from sph_bridge.render import render_world
             render_world(w, out / "dam_break_final.png", "speed",
@@ -139,6 +145,9 @@ def case(out, quick: bool, threads: int = 0) -> Section:
                ">= 0.99", area >= 0.99),
         Result("dam_break", "best-fit time shift dT (extra)", shift,
                f"RMS then {rms_shift:.3f}", None),
+        Result("dam_break", f"fluid area at T = {T_END:g}, a/h={fine} (extra)",
+               flowing[fine], ", ".join(f"a/h={r}: {flowing[r]:.4f}"
+                                        for r in resolutions[:-1]), None),
     ]
     results += [Result("dam_break", f"a/h={res}, front with >= "
                        f"{NEIGHBOURS_STRICT} neighbours: RMS (extra)",
@@ -189,6 +198,9 @@ m^2/s at 20 C) at no-slip walls, the wall shear on the thin surge
 lowers the fitted speed from {free[0]:.3f} to {water[0]:.3f} (the
 experiment's {espeed:.3f}) and the RMS error only from {free[1]:.3f} to
 {water[1]:.3f}: the lead built up before T ~ 1.4 remains."""
+    kept = (": at every resolution within 1 % of the initial area, so no "
+            "lost volume moves the front"
+            if min(flowing.values()) >= 0.99 else "")
     text = f"""Column a = {A} m wide and 2a high (`scenes/dam_break_2d.ini`:
 nu = 3e-4 m^2/s, free-slip walls, c = 25 m/s) at a/h = {resolutions}.
 Front: the largest x among fluid particles with at least {NEIGHBOURS}
@@ -202,7 +214,9 @@ The front speed is fitted over 1.4 <= T <= 3.3 (the
 experiment's over the same window: {espeed:.3f}); the RMS relative error is
 taken at the {int(np.sum(Te <= 3.35))} experimental points with T <= 3.3,
 without a time shift. The area kept is sum m / max(rho, rho0) of the
-settled fluid at a/h = 20 over the initial a x 2a.
+settled fluid at a/h = 20 over the initial a x 2a; the same sum at
+T = {T_END:g}, while the surge runs, is {", ".join(f"{flowing[r]:.4f}" for r in resolutions)}
+at a/h = {resolutions}{kept}.
 
 The front converges with resolution. It matches the first experimental
 point (T = 0.41) and the experiment's speed after T ~ 2, but runs ahead in
