@@ -5,7 +5,13 @@ sensor_msgs::msg::dds_::PointCloud2_, plain CDR (XCDR1), so a ROS 2
 subscriber on Cyclone DDS receives sensor_msgs/PointCloud2.
 
     python -m sph_bridge.dds SCENE.ini [--rate 30] [--steps-per-publish 10]
-        [--count N] [--topic /sph/particles] [--set section.key=value ...]
+        [--count N] [--topic /sph/particles] [--boundary-topic /sph/boundary]
+        [--set section.key=value ...]
+
+The boundary goes on rt/sph/boundary, reliable and transient-local as the
+node offers it: once, or with dynamic walls (fluid.boundary_pressure =
+dynamic, whose particles' density and pressure change) with each cloud,
+at its stamp.
 
 The data field is declared sequence<uint8>, as ROS's uint8[] is, so the
 type description matches; Cyclone's Python serialiser would write such a
@@ -25,7 +31,7 @@ from dataclasses import dataclass, field
 from cyclonedds.idl import IdlStruct
 from cyclonedds.idl.types import int32, sequence, uint8, uint32
 
-from .binding import World
+from .binding import BOUNDARY, World
 from .pointcloud import FIELD_NAMES, FLOAT32, POINT_STEP, CloudPacker
 
 
@@ -99,12 +105,13 @@ class DdsPublisher:
 
     def __init__(self, topic: str = "/sph/particles", reliable: bool = True,
                  domain_id: int = 0, transient_local: bool = False,
-                 depth: int = 1):
+                 depth: int = 1, participant=None):
         from cyclonedds.core import Policy, Qos
         from cyclonedds.domain import DomainParticipant
         from cyclonedds.pub import DataWriter
         from cyclonedds.topic import Topic
-        self.participant = DomainParticipant(domain_id)
+        # participant: another publisher's, so one process is one member
+        self.participant = participant or DomainParticipant(domain_id)
         policies = [Policy.History.KeepLast(depth),
                     Policy.Reliability.Reliable(1_000_000_000) if reliable
                     else Policy.Reliability.BestEffort,
@@ -120,6 +127,31 @@ class DdsPublisher:
         return self.writer.get_matched_subscriptions().__len__()
 
 
+def run(world, pub, boundary_pub, rate: float, steps_per_publish: int,
+        count: int = 0, frame_id: str = "sph", clock=time.time_ns) -> int:
+    """Publishes a cloud of world on pub every 1/rate s, stepping
+    steps_per_publish steps between clouds, until count clouds (0: no
+    end) or Ctrl-C; the boundary on boundary_pub once, or with each cloud
+    for dynamic walls. Returns the clouds sent."""
+    live = world.word("fluid.boundary_pressure") == "dynamic"
+    packer = CloudPacker()
+    sent, period = 0, 1.0 / rate
+    try:
+        while count == 0 or sent < count:
+            t0 = time.monotonic()
+            stamp = clock()
+            if sent == 0 or live:
+                boundary_pub.publish(packer.from_world(world, BOUNDARY),
+                                     stamp, frame_id)
+            pub.publish(packer.from_world(world), stamp, frame_id)
+            sent += 1
+            world.step(steps_per_publish)
+            time.sleep(max(0.0, period - (time.monotonic() - t0)))
+    except KeyboardInterrupt:
+        pass
+    return sent
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m sph_bridge.dds",
                                  description=__doc__.split("\n\n")[0])
@@ -128,6 +160,7 @@ def main(argv=None) -> int:
     ap.add_argument("--steps-per-publish", type=int, default=10)
     ap.add_argument("--count", type=int, default=0, help="stop after N (0: never)")
     ap.add_argument("--topic", default="/sph/particles")
+    ap.add_argument("--boundary-topic", default="/sph/boundary")
     ap.add_argument("--frame-id", default="sph")
     ap.add_argument("--best-effort", action="store_true")
     ap.add_argument("--wait-subscriber", type=float, default=0.0,
@@ -136,22 +169,17 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
     w = World(a.scene, overrides=a.sets)
     pub = DdsPublisher(a.topic, reliable=not a.best_effort)
+    # as the node offers it: late readers get the newest boundary
+    boundary_pub = DdsPublisher(a.boundary_topic, transient_local=True,
+                                participant=pub.participant)
     deadline = time.monotonic() + a.wait_subscriber
     while a.wait_subscriber and pub.matched() == 0 and \
             time.monotonic() < deadline:
         time.sleep(0.05)
-    packer = CloudPacker()
-    sent, period = 0, 1.0 / a.rate
-    try:
-        while a.count == 0 or sent < a.count:
-            t0 = time.monotonic()
-            pub.publish(packer.from_world(w), time.time_ns(), a.frame_id)
-            sent += 1
-            w.step(a.steps_per_publish)
-            time.sleep(max(0.0, period - (time.monotonic() - t0)))
-    except KeyboardInterrupt:
-        pass
-    print(f"dds: {sent} clouds on {ros_topic(a.topic)}", file=sys.stderr)
+    sent = run(w, pub, boundary_pub, a.rate, a.steps_per_publish, a.count,
+               a.frame_id)
+    print(f"dds: {sent} clouds on {ros_topic(a.topic)}, the boundary on "
+          f"{ros_topic(a.boundary_topic)}", file=sys.stderr)
     return 0
 
 

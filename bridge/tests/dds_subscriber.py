@@ -2,7 +2,10 @@
 node on Cyclone DDS would, takes N samples and prints a JSON summary of
 them (field names, sizes, stamps, decoded points).
 
-    python dds_subscriber.py TOPIC N TIMEOUT_S [DOMAIN_ID]
+    python dds_subscriber.py TOPIC N TIMEOUT_S [DOMAIN_ID] [--latched]
+
+--latched: a transient-local reader, which gets what the writer still
+holds from before it joined (the boundary, as RViz would ask for it).
 
 Discovery is two-sided: the writer can match this reader before this reader
 matches the writer, and a sample sent in between is dropped here. So the
@@ -24,12 +27,17 @@ from sph_bridge.pointcloud import POINT_DTYPE
 
 
 def main():
-    topic, n, timeout = sys.argv[1], int(sys.argv[2]), float(sys.argv[3])
-    domain = int(sys.argv[4]) if len(sys.argv) > 4 else 0
+    args = [a for a in sys.argv[1:] if a != "--latched"]
+    latched = len(args) < len(sys.argv) - 1
+    topic, n, timeout = args[0], int(args[1]), float(args[2])
+    domain = int(args[3]) if len(args) > 3 else 0
     dp = DomainParticipant(domain)
+    policies = [Policy.Reliability.Reliable(1_000_000_000),
+                Policy.History.KeepAll]
+    if latched:
+        policies.append(Policy.Durability.TransientLocal)
     reader = DataReader(dp, Topic(dp, ros_topic(topic), PointCloud2_),
-                        Qos(Policy.Reliability.Reliable(1_000_000_000),
-                            Policy.History.KeepAll))
+                        Qos(*policies))
     print(json.dumps({"ready": True}), flush=True)
     deadline = time.monotonic() + timeout
     while not reader.get_matched_publications() and \
@@ -49,6 +57,7 @@ def main():
                 "frame_id": s.header.frame_id,
                 "stamp": s.header.stamp.sec * 10**9 + s.header.stamp.nanosec,
                 "x0": float(pts["x"][0]), "density0": float(pts["density"][0]),
+                "pressure_max": float(pts["pressure"].max()),
                 "bytes": len(s.data)})
         time.sleep(0.01)
     print(json.dumps({"samples": got}), flush=True)

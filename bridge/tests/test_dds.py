@@ -68,3 +68,63 @@ def test_subscriber_in_second_process(hydro, loopback_dds):
         assert s["stamp"] == 10**9 * (i + 1)
         assert s["x0"] == pytest.approx(np.float32(sent[i][0]))
         assert s["density0"] == pytest.approx(np.float32(sent[i][1]))
+
+
+class _Sink:
+    """A stand-in for DdsPublisher: keeps what it is given."""
+
+    def __init__(self):
+        self.sent = []
+
+    def publish(self, data, stamp_ns, frame_id):
+        self.sent.append((bytes(data), stamp_ns, frame_id))
+
+
+def test_run_boundary_once_or_with_each_cloud(hydro):
+    """run(): static walls' boundary goes once, before the first cloud;
+    dynamic walls' with each cloud, at its stamp, holding the boundary
+    pressures of that state (a world stepped alike gives them)."""
+    from sph_bridge.binding import BOUNDARY
+    from sph_bridge.pointcloud import unpack
+    for wall, boundaries in (("mirrored", 1), ("dynamic", 3)):
+        clouds, walls = _Sink(), _Sink()
+        stamps = iter(range(10**9, 10**10, 10**9))
+        sets = [f"fluid.boundary_pressure={wall}"]
+        with World(hydro, overrides=sets) as w:
+            sent = dds.run(w, clouds, walls, rate=1000.0,
+                           steps_per_publish=5, count=3,
+                           clock=lambda: next(stamps))
+        assert sent == 3 and len(clouds.sent) == 3
+        assert len(walls.sent) == boundaries
+        assert [s for _, s, _ in walls.sent] == \
+            [s for _, s, _ in clouds.sent][:boundaries]
+        with World(hydro, overrides=sets) as w:
+            for data, _, frame in walls.sent:
+                assert frame == "sph"
+                pts = unpack(np.frombuffer(data, np.uint8))
+                assert len(pts) == w.boundary_count
+                assert np.array_equal(
+                    pts["pressure"], w.pressures(BOUNDARY).astype(np.float32))
+                w.step(5)
+    assert max(unpack(np.frombuffer(walls.sent[-1][0], np.uint8))
+               ["pressure"]) > 0                 # pressed by the fluid
+
+
+def test_boundary_reaches_late_reader(hydro, loopback_dds):
+    """The boundary's writer is transient-local, as the node's: a reader
+    in a second process that asks for it and joins after the only
+    boundary was written still gets it."""
+    topic = f"/sph/test_boundary_{os.getpid()}"
+    pub = dds.DdsPublisher(topic, transient_local=True)
+    with World(hydro) as w:
+        from sph_bridge.binding import BOUNDARY
+        pub.publish(CloudPacker().from_world(w, BOUNDARY), 42, "sph")
+        nb = w.boundary_count
+    sub = subprocess.Popen(
+        [sys.executable, str(pathlib.Path(__file__).with_name(
+            "dds_subscriber.py")), topic, "1", "20", "--latched"],
+        stdout=subprocess.PIPE, text=True, env=loopback_dds)
+    out, _ = sub.communicate(timeout=30)
+    got = json.loads(out.strip().splitlines()[-1])["samples"]
+    assert len(got) == 1
+    assert (got[0]["width"], got[0]["stamp"]) == (nb, 42)
