@@ -407,3 +407,10 @@ class World:
                 return k["range"].split("|")[int(self.number(key))]
         self.number(key)  # not a key: the library's error names it
         raise ValueError(f"{key}: not a scene key")
+
+    @property
+    def dynamic_walls(self) -> bool:
+        """fluid.boundary_pressure = dynamic: the boundary particles'
+        density and pressure change with the fluid, so an output sends
+        the boundary with each state, not once."""
+        return self.word("fluid.boundary_pressure") == "dynamic"

@@ -142,9 +142,7 @@ class BridgeCore:
         self.world = World(self.params.scene_file, overrides=self.overrides,
                            threads=self.params.threads)
         self.error = None
-        # dynamic walls: the boundary's density and pressure change
-        self.boundary_live = \
-            self.world.word("fluid.boundary_pressure") == "dynamic"
+        self.boundary_live = self.world.dynamic_walls
         self._anchor()
         self._snapshot()
         self._boundary_due = True

@@ -133,7 +133,7 @@ def run(world, pub, boundary_pub, rate: float, steps_per_publish: int,
     steps_per_publish steps between clouds, until count clouds (0: no
     end) or Ctrl-C; the boundary on boundary_pub once, or with each cloud
     for dynamic walls. Returns the clouds sent."""
-    live = world.word("fluid.boundary_pressure") == "dynamic"
+    live = world.dynamic_walls
     packer = CloudPacker()
     sent, period = 0, 1.0 / rate
     try:

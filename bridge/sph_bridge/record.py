@@ -91,7 +91,7 @@ def record(scene, bag_dir, steps=None, end_time=None, every: int = 1,
     """Runs the scene and records it; returns the number of clouds."""
     w = World(scene, overrides=list(overrides), threads=threads)
     t_end = end_time if end_time is not None else w.number("simulation.end_time")
-    live = w.word("fluid.boundary_pressure") == "dynamic"
+    live = w.dynamic_walls
     try:
         with BagRecorder(bag_dir, topic=topic, frame_id=frame_id) as bag:
             def write(first=False):

@@ -35,6 +35,7 @@ def test_counts_and_initial_lattice(hydro):
     for word in ("mirrored", "conservative", "dynamic"):
         with World(hydro, overrides=[f"fluid.boundary_pressure={word}"]) as w:
             assert w.word("fluid.boundary_pressure") == word
+            assert w.dynamic_walls == (word == "dynamic")
 
 
 def test_agrees_with_cli_after_steps(hydro, cli, tmp_path):
