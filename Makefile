@@ -3,6 +3,7 @@
 #   make                 ./sph, build/libsph.a, build/libsph.so
 #   make test            C tests (cmocka) and Python tests (pytest)
 #   make asan            the C tests under address and UB sanitizers
+#   make fuzz            libFuzzer on the scene reader (clang; FUZZ_SECONDS)
 #   make bench           benchmark table (build/bench.csv)
 #   make bench-splishsplash  the same cases against SPlisHSPlasH
 #   make validate        validation against experiment and theory
@@ -42,7 +43,7 @@ HEADERS := include/sph.h $(wildcard csrc/*.h) $(wildcard csrc/cli/*.h)
 TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 
-.PHONY: bench-bridge bench-splishsplash scene-docs all test test-c test-python test-ros asan bench validate clean cmocka venv
+.PHONY: fuzz bench-bridge bench-splishsplash scene-docs all test test-c test-python test-ros asan bench validate clean cmocka venv
 
 all: $(SPH_BIN) $(BUILD)/libsph.a $(BUILD)/libsph.so
 
@@ -146,6 +147,26 @@ asan: cmocka
 	    $(TEST_SRC:tests/%.c=build/asan/tests/%)
 	@set -e; for t in $(TEST_SRC:tests/%.c=build/asan/tests/%); do \
 	    echo "== $$t (asan)"; SPH_CLI=./build/asan/sph ./$$t; done
+
+# Coverage-guided fuzzing of the scene reader and world builder
+# (tests/fuzz/fuzz_scene.c) with clang's libFuzzer under the address and
+# UB sanitizers, for FUZZ_SECONDS; the corpus starts from the scenes and
+# grows in build/fuzz/corpus, a crashing input is left in build/fuzz/.
+FUZZ_SECONDS ?= 600
+FUZZ := $(BUILD)/fuzz
+fuzz: $(SPH_BIN)
+	@mkdir -p $(FUZZ)/corpus
+	clang $(WARN) -Wno-pass-failed -g -O1 -fopenmp -Iinclude -Icsrc \
+	    -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
+	    -o $(FUZZ)/fuzz_scene tests/fuzz/fuzz_scene.c $(LIB_SRC) $(LDLIBS)
+	cp scenes/*.ini tests/validation/scenes/*.ini $(FUZZ)/corpus/
+	printf '%s\n%%%%\n%s\n' "$$(cat scenes/hydrostatic_2d.ini)" \
+	    'fluid_block[0].max=0.1 0.05' > $(FUZZ)/corpus/overrides.ini
+	./$(SPH_BIN) --keys | awk -F'`' 'NF > 2 { split($$2, k, "."); \
+	    print "\"" k[2] "\""; print "\"[" k[1] "]\""; print "\"" $$2 "=\"" }' \
+	    | sort -u > $(FUZZ)/keys.dict
+	$(FUZZ)/fuzz_scene -dict=$(FUZZ)/keys.dict -max_total_time=$(FUZZ_SECONDS) \
+	    -timeout=20 -max_len=4096 -artifact_prefix=$(FUZZ)/ $(FUZZ)/corpus
 
 # Regenerates the key table in scenes/README.md from ./sph --keys.
 scene-docs: $(SPH_BIN)
