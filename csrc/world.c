@@ -383,6 +383,14 @@ static int bin_boundary(sph_world *w)
     return 1;
 }
 
+void sph__world_rebin(sph_world *w)
+{
+    bin_fluid(w);
+    sph__density(w);
+    if (w->p.dynamic_wall)
+        sph__boundary_pressure(w);
+}
+
 static int32_t build(sph_world *w, const sph_world_def *def)
 {
     int64_t nf, nb, i;
@@ -419,10 +427,7 @@ static int32_t build(sph_world *w, const sph_world_def *def)
         w->id[i] = (int32_t)i;
     if (!bin_boundary(w))
         return sph__world_fail(w, SPH_ERROR_NOMEM, "out of memory");
-    bin_fluid(w);
-    sph__density(w);
-    if (w->p.dynamic_wall)
-        sph__boundary_pressure(w);
+    sph__world_rebin(w);
     /* dt = 0: a measuring pass (a is all zero here), for the initial
        energies, momentum and largest speed */
     sph__integrate(w, 0.0);

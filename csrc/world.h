@@ -133,4 +133,8 @@ __attribute__((format(printf, 3, 4)))
 SPH_INTERNAL int32_t sph__world_fail(sph_world *w, int32_t status,
                                      const char *fmt, ...);
 
+/* Bins the fluid by cell, reordering its state to match, and sums the
+** densities (and the dynamic walls' pressures) of that state. */
+SPH_INTERNAL void sph__world_rebin(sph_world *w);
+
 #endif /* SPH_WORLD_H */

@@ -50,9 +50,9 @@ extern "C" {
 #endif
 
 #define SPH_VERSION_MAJOR 1
-#define SPH_VERSION_MINOR 2
+#define SPH_VERSION_MINOR 3
 #define SPH_VERSION_PATCH 0
-#define SPH_VERSION_STRING "1.2.0"
+#define SPH_VERSION_STRING "1.3.0"
 /* MAJOR * 10000 + MINOR * 100 + PATCH; compare with sph_version(). */
 #define SPH_VERSION_NUMBER \
     (SPH_VERSION_MAJOR * 10000 + SPH_VERSION_MINOR * 100 + SPH_VERSION_PATCH)
@@ -167,6 +167,21 @@ SPH_API const char *sph_world_errmsg(const sph_world *w);
 ** memory is short: nothing has moved, and the world can be stepped again.
 */
 SPH_API int32_t sph_world_step(sph_world *w);
+
+/*
+** Checkpoints. sph_world_save writes the world's state to path (through
+** path.tmp, renamed over path: path is always a whole checkpoint; native
+** byte order, for this build of libsph). sph_world_restore puts a saved
+** state into a world created from the same scene and overrides (only
+** simulation.end_time, simulation.threads and [output] may differ); it
+** then steps exactly as the saved world would have, bit for bit, on any
+** thread count. A file that does not fit the world (another scene,
+** particle count or solver, damaged or cut short) gives SPH_ERROR_VALUE,
+** an unreadable one SPH_ERROR_IO, the message naming the file and why; the
+** world is then unchanged and usable.
+*/
+SPH_API int32_t sph_world_save(sph_world *w, const char *path);
+SPH_API int32_t sph_world_restore(sph_world *w, const char *path);
 
 /* Number of particles of a kind (SPH_FLUID or SPH_BOUNDARY); 0 for a NULL
 ** or failed world. */

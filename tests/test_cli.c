@@ -25,7 +25,7 @@ static const char *cli(void)
 ** status. */
 static int run(const char *args)
 {
-    char cmd[2048];
+    char cmd[3072];
     int rc;
     snprintf(cmd, sizeof cmd, "%s %s >%s/out.txt 2>%s/err.txt", cli(), args,
              g_tmp, g_tmp);
@@ -37,7 +37,7 @@ static int run(const char *args)
 ** with the extra options, into g_tmp/dir. */
 static int run_slabs(int steps, const char *extra, const char *dir)
 {
-    char args[600];
+    char args[1200];
     snprintf(args, sizeof args,
              "scenes/slabs_2d.ini --steps %d --quiet "
              "--set output.frame_interval=0.002 %s --out %s/%s", steps, extra,
@@ -380,6 +380,79 @@ static void test_cli_io_failure(void **state)
     assert_true(contains("err.txt", "cannot write"));
 }
 
+/* The last line of a text, without its newline (in place). */
+static const char *last_line(char *text)
+{
+    size_t n = strlen(text);
+    while (n > 0 && text[n - 1] == '\n')
+        text[--n] = '\0';
+    while (n > 0 && text[n - 1] != '\n')
+        n--;
+    return text + n;
+}
+
+/* A run checkpointed at step 20 and restarted for 20 more ends where a
+** 40-step run does, byte for byte (its last stats row and frame); the
+** restarted run's rows and frames begin at the checkpoint, at the frame
+** times of the first run, in out/<scene>-from-20/ by default. A
+** checkpoint that does not fit is bad input: exit 2, nothing written. */
+static void test_cli_restart(void **state)
+{
+    char opt[300], cmd[2048], cwd[512];
+    char *whole, *second, *a, *b;
+    size_t na, nb;
+    (void)state;
+    assert_int_equal(run_slabs(40, "", "whole"), 0);
+    snprintf(opt, sizeof opt, "--checkpoint %s/ck.bin", g_tmp);
+    assert_int_equal(run_slabs(20, opt, "first"), 0);
+    assert_true(exists("ck.bin"));
+    assert_false(exists("ck.bin.tmp"));
+    snprintf(opt, sizeof opt, "--restart %s/ck.bin --threads 1", g_tmp);
+    assert_int_equal(run_slabs(20, opt, "second"), 0);
+    whole = slurp_out("whole/stats.csv", NULL);
+    second = slurp_out("second/stats.csv", NULL);
+    assert_non_null(whole);
+    assert_non_null(second);
+    assert_non_null(strstr(second, "\n20,")); /* its first row */
+    assert_null(strstr(second, "\n19,"));
+    assert_string_equal(last_line(second), last_line(whole));
+    free(whole);
+    free(second);
+    /* frames every 10 steps: the whole run's 5th is the second run's 3rd */
+    assert_true(exists("second/fluid_000002.vtp"));
+    assert_false(exists("second/fluid_000003.vtp"));
+    a = slurp_out("whole/fluid_000004.vtp", &na);
+    b = slurp_out("second/fluid_000002.vtp", &nb);
+    assert_non_null(a);
+    assert_non_null(b);
+    assert_int_equal(na, nb);
+    assert_memory_equal(a, b, na);
+    free(a);
+    free(b);
+    assert_true(contains("second/particles.pvd", "timestep=\"0.006\""));
+
+    snprintf(opt, sizeof opt, "--restart %s/none.bin", g_tmp);
+    assert_int_equal(run_slabs(5, opt, "unfit"), 2);
+    assert_true(contains("err.txt", "none.bin: cannot read"));
+    assert_false(exists("unfit"));
+    snprintf(opt, sizeof opt,
+             "--restart %s/ck.bin --set fluid.stiffness=1e3", g_tmp);
+    assert_int_equal(run_slabs(5, opt, "unfit"), 2);
+    assert_true(contains("err.txt", "differ from this scene's"));
+    assert_false(exists("unfit"));
+
+    /* the default directory, from within g_tmp */
+    assert_non_null(getcwd(cwd, sizeof cwd));
+    snprintf(cmd, sizeof cmd,
+             "cd %s && %s%s%s %s/scenes/slabs_2d.ini --restart ck.bin "
+             "--steps 1 --quiet >/dev/null 2>&1", g_tmp,
+             cli()[0] == '/' ? "" : cwd, cli()[0] == '/' ? "" : "/", cli(),
+             cwd);
+    assert_int_equal(system(cmd), 0);
+    assert_true(exists("out/slabs_2d-from-20/stats.csv"));
+    assert_true(exists("out/slabs_2d-from-20/fluid_000000.vtp"));
+}
+
 static void test_cli_summary(void **state)
 {
     char args[600];
@@ -422,6 +495,7 @@ int main(void)
         cmocka_unit_test(test_cli_unstable),
         cmocka_unit_test(test_cli_io_failure),
         cmocka_unit_test(test_cli_summary),
+        cmocka_unit_test(test_cli_restart),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

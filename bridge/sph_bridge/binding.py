@@ -20,10 +20,11 @@ import threading
 
 import numpy as np
 
-#: The ABI this binding was written for: major version 1, at least 1.2.0
-#: (sph_world_read_f32; the solver figures at the end of sph_stats).
+#: The ABI this binding was written for: major version 1, at least 1.3.0
+#: (sph_world_read_f32; the solver figures at the end of sph_stats;
+#: sph_world_save and sph_world_restore).
 ABI_MAJOR = 1
-ABI_MIN = 10200
+ABI_MIN = 10300
 
 FLUID, BOUNDARY = 0, 1
 FIELDS = {"position": 0, "velocity": 1, "density": 2, "pressure": 3,
@@ -162,6 +163,8 @@ def _declare(lib):
         "sph_world_get_number": (c.c_int32, [W, c.c_char_p,
                                              c.POINTER(c.c_double)]),
         "sph_scene_key": (c.c_int32, [c.c_int32, c.POINTER(KeyInfo)]),
+        "sph_world_save": (c.c_int32, [W, c.c_char_p]),
+        "sph_world_restore": (c.c_int32, [W, c.c_char_p]),
     }
     for name, (res, args) in sigs.items():
         f = getattr(lib, name)
@@ -289,6 +292,20 @@ class World:
             n += 1
             if max_steps is not None and n >= max_steps:
                 break
+
+    def save(self, path: str | os.PathLike) -> None:
+        """Writes a checkpoint of this world's state to path (whole or not
+        at all); restore() in a world of the same scene continues from it
+        bit for bit."""
+        self._check(self._lib.sph_world_save(self._handle(),
+                                             os.fsencode(path)))
+
+    def restore(self, path: str | os.PathLike) -> None:
+        """Continues from a checkpoint that save() wrote from a world of the
+        same scene and overrides; a file that does not fit raises SphError
+        and leaves this world as it was."""
+        self._check(self._lib.sph_world_restore(self._handle(),
+                                                os.fsencode(path)))
 
     # -- state ------------------------------------------------------------
     @property

@@ -145,6 +145,33 @@ def test_threads_and_determinism(hydro):
     assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
 
 
+def test_checkpoint_continues_bit_for_bit(dam, tmp_path):
+    path = tmp_path / "dam.ckpt"
+    with World(dam, threads=1) as a:
+        a.step(20)
+        a.save(path)
+        a.step(20)
+        want = a.positions(), a.velocities(), a.densities(), a.time
+    with World(dam, threads=2) as b:
+        b.restore(path)
+        assert b.step_count == 20
+        b.step(20)
+        got = b.positions(), b.velocities(), b.densities(), b.time
+    for x, y in zip(want[:3], got[:3]):
+        assert np.array_equal(x, y)
+    assert want[3] == got[3]
+    # a checkpoint of another scene is refused, naming the file
+    with World(dam, overrides=["fluid.stiffness=1e3"]) as c:
+        with pytest.raises(SphError) as e:
+            c.restore(path)
+        assert e.value.name == "SPH_ERROR_VALUE"
+        assert str(path) in e.value.message and "differ" in e.value.message
+        assert c.step_count == 0
+        with pytest.raises(SphError) as e:
+            c.restore(tmp_path / "none.ckpt")
+        assert e.value.name == "SPH_ERROR_IO"
+
+
 def test_scene_keys():
     keys = binding.scene_keys()
     names = {f"{k['section']}.{k['key']}" for k in keys}

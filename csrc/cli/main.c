@@ -46,6 +46,8 @@ typedef struct options {
     const char *out_dir;
     const char **sets;
     int32_t set_count;
+    const char *checkpoint; /* written with every frame, or NULL */
+    const char *restart;    /* checkpoint to continue from, or NULL */
     int64_t steps;   /* -1: run to end_time */
     int32_t threads; /* 0: scene or default */
     int quiet;
@@ -64,6 +66,11 @@ static void usage(FILE *f)
             "                       the N-th of repeated sections, from 0)\n"
             "  --threads N          OpenMP threads (default: scene, then "
             "OpenMP's)\n"
+            "  --checkpoint FILE    write the state to FILE with every frame "
+            "and at the end\n"
+            "  --restart FILE       continue from a checkpoint of this scene "
+            "(default DIR:\n"
+            "                       out/<scene name>-from-<its step>/)\n"
             "  --quiet              no progress bar and no summary\n"
             "  --keys               print the scene keys as a Markdown "
             "table\n"
@@ -152,7 +159,8 @@ static int parse_args(int argc, char **argv, options *o)
             continue;
         }
         if (strcmp(name, "--steps") && strcmp(name, "--out") &&
-            strcmp(name, "--set") && strcmp(name, "--threads")) {
+            strcmp(name, "--set") && strcmp(name, "--threads") &&
+            strcmp(name, "--checkpoint") && strcmp(name, "--restart")) {
             fprintf(stderr, "sph: unknown option '%s' (see --help)\n", name);
             return EXIT_BAD_INPUT;
         }
@@ -163,6 +171,10 @@ static int parse_args(int argc, char **argv, options *o)
         }
         if (strcmp(name, "--out") == 0) {
             o->out_dir = val;
+        } else if (strcmp(name, "--checkpoint") == 0) {
+            o->checkpoint = val;
+        } else if (strcmp(name, "--restart") == 0) {
+            o->restart = val;
         } else if (strcmp(name, "--set") == 0) {
             o->sets[o->set_count++] = val;
         } else if (!parse_count(val, &n) ||
@@ -186,8 +198,10 @@ static int parse_args(int argc, char **argv, options *o)
     return -1;
 }
 
-/* out/<basename of the scene without .ini>/ */
-static void default_out_dir(const char *scene, char *buf, size_t size)
+/* out/<basename of the scene without .ini>/, or for a run restarted at
+** step k, out/<...>-from-k/: the first run's frames stay. */
+static void default_out_dir(const char *scene, int64_t restart_step,
+                            char *buf, size_t size)
 {
     const char *base = strrchr(scene, '/');
     size_t n;
@@ -195,7 +209,11 @@ static void default_out_dir(const char *scene, char *buf, size_t size)
     n = strlen(base);
     if (n > 4 && strcmp(base + n - 4, ".ini") == 0)
         n -= 4;
-    snprintf(buf, size, "out/%.*s", (int)n, base);
+    if (restart_step >= 0)
+        snprintf(buf, size, "out/%.*s-from-%lld", (int)n, base,
+                 (long long)restart_step);
+    else
+        snprintf(buf, size, "out/%.*s", (int)n, base);
 }
 
 static int exit_code_for(int32_t status)
@@ -219,13 +237,25 @@ typedef struct run {
     int64_t last_frame_step; /* step of the newest frame, -1 if none */
     int64_t last_row_step;
     double dt_min, dt_max;   /* over the steps taken */
+    const char *checkpoint;  /* or NULL */
+    int checkpoint_failed;   /* the world's message says why */
 } run;
 
+/* A frame, and the checkpoint beside it. An unstable world cannot be
+** saved (SPH_ERROR_STATE): the checkpoint of the last good frame stays. */
 static int write_frame(run *r)
 {
+    int32_t rc;
     if (!vtk_write_frame(&r->vtk, r->w))
         return 0;
     r->last_frame_step = sph_world_step_count(r->w);
+    if (!r->checkpoint)
+        return 1;
+    rc = sph_world_save(r->w, r->checkpoint);
+    if (rc != SPH_OK && rc != SPH_ERROR_STATE) {
+        r->checkpoint_failed = 1;
+        return 0;
+    }
     return 1;
 }
 
@@ -262,29 +292,37 @@ static int outputs_at_end(run *r)
     return stats_csv_close(&r->csv) && ok;
 }
 
-static void summary(run *r, const char *out_dir, double wall, int threads)
+/* first_step and t0: where this run began (a restart's checkpoint). */
+static void summary(run *r, const char *out_dir, double wall, int threads,
+                    int64_t first_step, double t0)
 {
     sph_stats s;
-    int64_t nf = sph_world_count(r->w, SPH_FLUID);
+    int64_t nf = sph_world_count(r->w, SPH_FLUID), steps;
     double adaptive = 0, time_step = 0;
     sph_world_stats(r->w, &s, sizeof s);
+    steps = s.step - first_step;
     sph_world_get_number(r->w, "simulation.adaptive", &adaptive);
     sph_world_get_number(r->w, "simulation.time_step", &time_step);
-    printf("sph: %lld steps to t = %.6g s in %.3f s on %d thread%s\n",
-           (long long)s.step, s.time, wall, threads, threads == 1 ? "" : "s");
+    if (first_step > 0)
+        printf("sph: %lld steps from the checkpoint at step %lld, t = %.6g "
+               "s,\n    ", (long long)steps, (long long)first_step, t0);
+    else
+        printf("sph: %lld steps ", (long long)steps);
+    printf("to t = %.6g s in %.3f s on %d thread%s\n", s.time, wall,
+           threads, threads == 1 ? "" : "s");
     printf("  particles  %lld fluid, %lld boundary\n", (long long)nf,
            (long long)sph_world_count(r->w, SPH_BOUNDARY));
     printf("  speed      %.4g particle-steps/s (%.4g steps/s)\n",
-           wall > 0 ? (double)nf * (double)s.step / wall : 0.0,
-           wall > 0 ? (double)s.step / wall : 0.0);
+           wall > 0 ? (double)nf * (double)steps / wall : 0.0,
+           wall > 0 ? (double)steps / wall : 0.0);
     printf("  density    final error avg %+.4f %%, max %+.4f %% "
            "(rho0-relative)\n",
            100 * s.avg_density_error, 100 * s.max_density_error);
-    if (s.step > 0 && adaptive != 0)
+    if (steps > 0 && adaptive != 0)
         printf("  time step  min %.4g s, mean %.4g s, max %.4g s "
-               "(time_step %.4g s)\n", r->dt_min, s.time / (double)s.step,
-               r->dt_max, time_step);
-    else if (s.step > 0)
+               "(time_step %.4g s)\n", r->dt_min,
+               (s.time - t0) / (double)steps, r->dt_max, time_step);
+    else if (steps > 0)
         printf("  time step  %.4g s (fixed)\n", time_step);
     printf("  output     %s/ (%d frames, stats.csv)\n", out_dir,
            (int)r->vtk.frames);
@@ -298,7 +336,8 @@ int main(int argc, char **argv)
     char dir[1024];
     int rc, code = EXIT_DONE, io_ok = 1;
     int32_t status = SPH_OK;
-    double start, frame_interval, end_time, stats_interval;
+    int64_t first_step = 0;
+    double start, frame_interval, end_time, stats_interval, t0 = 0;
     progress bar;
 
     rc = parse_args(argc, argv, &o);
@@ -313,17 +352,26 @@ int main(int argc, char **argv)
     def.threads = o.threads;
     status = sph_world_create(&def, &r.w);
     free(o.sets);
+    if (status == SPH_OK && o.restart)
+        status = sph_world_restore(r.w, o.restart);
     if (status != SPH_OK) {
         fprintf(stderr, "sph: %s\n", sph_world_errmsg(r.w));
         sph_world_destroy(r.w);
         return exit_code_for(status);
     }
+    first_step = sph_world_step_count(r.w);
+    t0 = sph_world_time(r.w);
     sph_world_get_number(r.w, "simulation.end_time", &end_time);
     sph_world_get_number(r.w, "output.frame_interval", &frame_interval);
     sph_world_get_number(r.w, "output.stats_interval", &stats_interval);
     r.end_time = end_time;
     r.frame_interval = frame_interval;
-    r.next_frame = frame_interval;
+    /* frames at the times the first run had them */
+    r.next_frame =
+        frame_interval > 0
+            ? (floor(t0 / frame_interval * (1 + 1e-12)) + 1) * frame_interval
+            : 0;
+    r.checkpoint = o.checkpoint;
     r.stats_interval = (int64_t)stats_interval;
     r.last_frame_step = -1;
     r.last_row_step = -1;
@@ -332,7 +380,8 @@ int main(int argc, char **argv)
     if (o.out_dir)
         snprintf(dir, sizeof dir, "%s", o.out_dir);
     else
-        default_out_dir(o.scene, dir, sizeof dir);
+        default_out_dir(o.scene, o.restart ? first_step : -1, dir,
+                        sizeof dir);
     {
         double write_boundary = 1, wall = 0;
         sph_world_get_number(r.w, "output.boundary", &write_boundary);
@@ -344,8 +393,11 @@ int main(int argc, char **argv)
             (write_boundary != 0 &&
              !vtk_write_boundary(&r.vtk, r.w, wall == 2)) ||
             !write_row(&r) || !write_frame(&r)) {
-            fprintf(stderr, "sph: cannot write to %s: %s\n", dir,
-                    strerror(errno));
+            if (r.checkpoint_failed)
+                fprintf(stderr, "sph: %s\n", sph_world_errmsg(r.w));
+            else
+                fprintf(stderr, "sph: cannot write to %s: %s\n", dir,
+                        strerror(errno));
             if (r.csv.f)
                 stats_csv_close(&r.csv);
             vtk_series_free(&r.vtk);
@@ -357,11 +409,11 @@ int main(int argc, char **argv)
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
     start = wall_s();
-    progress_init(&bar, stderr, !o.quiet, start);
+    progress_init(&bar, stderr, !o.quiet, start, first_step);
     for (;;) {
         int64_t step = sph_world_step_count(r.w);
         double t = sph_world_time(r.w), frac;
-        if (o.steps >= 0 ? step >= o.steps
+        if (o.steps >= 0 ? step - first_step >= o.steps
                          : t >= end_time * (1.0 - 1e-12))
             break;
         if (g_stop) {
@@ -383,8 +435,9 @@ int main(int argc, char **argv)
             io_ok = 0;
             break;
         }
-        frac = o.steps >= 0 ? (o.steps ? (double)(step + 1) / o.steps : 1)
-                            : sph_world_time(r.w) / end_time;
+        frac = o.steps >= 0
+                   ? (o.steps ? (double)(step + 1 - first_step) / o.steps : 1)
+                   : (sph_world_time(r.w) - t0) / (end_time - t0);
         progress_update(&bar, wall_s(), frac, sph_world_time(r.w),
                         end_time, step + 1);
     }
@@ -392,8 +445,11 @@ int main(int argc, char **argv)
     if (io_ok && !outputs_at_end(&r))
         io_ok = 0;
     if (!io_ok) {
-        fprintf(stderr, "sph: cannot write to %s: %s\n", dir,
-                strerror(errno));
+        if (r.checkpoint_failed)
+            fprintf(stderr, "sph: %s\n", sph_world_errmsg(r.w));
+        else
+            fprintf(stderr, "sph: cannot write to %s: %s\n", dir,
+                    strerror(errno));
         code = EXIT_FAILURE_OTHER;
     } else if (code == EXIT_UNSTABLE) {
         fprintf(stderr, "sph: %s\n", sph_world_errmsg(r.w));
@@ -407,7 +463,8 @@ int main(int argc, char **argv)
         fprintf(stderr, "sph: %s\n", sph_world_errmsg(r.w));
     }
     if (!o.quiet && code == EXIT_DONE)
-        summary(&r, dir, wall_s() - start, sph_world_threads(r.w));
+        summary(&r, dir, wall_s() - start, sph_world_threads(r.w),
+                first_step, t0);
     vtk_series_free(&r.vtk);
     sph_world_destroy(r.w);
     return code;

@@ -9,8 +9,10 @@
 
 #define BAR_WIDTH 28
 
-void progress_init(progress *p, FILE *out, int enabled, double now)
+void progress_init(progress *p, FILE *out, int enabled, double now,
+                   int64_t first_step)
 {
+    p->first_step = first_step;
     p->out = enabled ? out : NULL;
     p->terminal = enabled && isatty(fileno(out));
     p->next_tenth = 1;
@@ -33,6 +35,7 @@ void progress_update(progress *p, double now, double fraction,
 {
     char bar[BAR_WIDTH + 1], eta[32];
     double elapsed = now - p->start_wall;
+    double rate = elapsed > 0 ? (double)(steps - p->first_step) / elapsed : 0;
     int i, filled;
     if (!p->out)
         return;
@@ -43,7 +46,7 @@ void progress_update(progress *p, double now, double fraction,
         p->next_tenth = (int)(fraction * 10) + 1;
         fprintf(p->out, "%3d%%  t %.4g/%.4g s  step %lld  %.0f steps/s\n",
                 (int)(100 * fraction + 1e-9), sim_time, end_time,
-                (long long)steps, elapsed > 0 ? steps / elapsed : 0.0);
+                (long long)steps, rate);
         fflush(p->out);
         return;
     }
@@ -60,8 +63,7 @@ void progress_update(progress *p, double now, double fraction,
         snprintf(eta, sizeof eta, "?");
     fprintf(p->out, "\r%3d%% [%s] t %.4g/%.4g s  step %lld  %.0f steps/s  "
                     "ETA %s   ", (int)(100 * fraction), bar, sim_time,
-            end_time, (long long)steps, elapsed > 0 ? steps / elapsed : 0.0,
-            eta);
+            end_time, (long long)steps, rate, eta);
     fflush(p->out);
     p->drawn = 1;
 }

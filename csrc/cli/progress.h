@@ -17,10 +17,13 @@ typedef struct progress {
     double start_wall; /* s */
     double last_draw;  /* s */
     int drawn;
+    int64_t first_step; /* the step the run began at (a restart's) */
 } progress;
 
-/* Draws on out when enabled is set: a bar on a terminal, else lines. */
-void progress_init(progress *p, FILE *out, int enabled, double now);
+/* Draws on out when enabled is set: a bar on a terminal, else lines; the
+** rate counts the steps after first_step. */
+void progress_init(progress *p, FILE *out, int enabled, double now,
+                   int64_t first_step);
 /* fraction in [0, 1]; redraws at most ten times a second. */
 void progress_update(progress *p, double now, double fraction,
                      double sim_time, double end_time, int64_t steps);

@@ -1,0 +1,453 @@
+/*
+** checkpoint.c - a world's state in a file and back (sph_world_save,
+** sph_world_restore).
+**
+** A step reads only what the last one left: the fluid's positions,
+** velocities and creation ids in their slot order (the order of the last
+** binning, which fixes the order of every sum), iisph's pressures (the
+** next solve's start), the block partials of the last passes (the next
+** step's size comes from their largest speed and acceleration), time,
+** step and the last solve's figures. Densities, wall pressures and the
+** grid follow from the positions, so a world built from the same scene
+** that is given these, then binned and summed again, steps on exactly as
+** the saved one would, for any thread count.
+**
+** The file, in the machine's byte order:
+**     "SPHCKPT1"                        magic and format version
+**     int32  sizeof(sph_real), dim, solver, n, nb, nblocks
+**     uint64 fingerprint                of the settings a step uses
+**     uint64 boundary                   FNV-1a of the boundary positions
+**     double time, dt_last, solver_error;  int64 step;  int32 iterations
+**     sph_real x[dim][n], v[dim][n];  int32 id[n];  sph_real press[n]
+**                                       (iisph only)
+**     double partial[nblocks][RED_COUNT]
+**     uint64 FNV-1a of everything before
+** It is written to PATH.tmp and renamed over PATH, so PATH is always a
+** whole checkpoint.
+*/
+#include "stats.h"
+#include "world.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#define MAGIC "SPHCKPT1"
+#define MAGIC_LEN 8
+#define FNV_START 14695981039346656037ULL
+
+static uint64_t fnv(uint64_t h, const void *data, size_t n)
+{
+    const unsigned char *p = (const unsigned char *)data;
+    size_t i;
+    for (i = 0; i < n; i++) {
+        h ^= p[i];
+        h *= 1099511628211ULL;
+    }
+    return h;
+}
+
+/* The settings a step reads, as numbers: two worlds with the same
+** fingerprint and boundary step alike. simulation.end_time, threads and
+** [output] are not among them, so a restarted run may go on longer. */
+static uint64_t fingerprint(const sph_params *p)
+{
+    double v[40];
+    int k = 0, a;
+    v[k++] = p->dim;
+    v[k++] = p->dx;
+    v[k++] = p->h;
+    v[k++] = p->mass;
+    v[k++] = p->rho0;
+    v[k++] = p->k;
+    v[k++] = p->gamma;
+    v[k++] = p->clamp;
+    v[k++] = p->wall_pressure;
+    v[k++] = p->dynamic_wall;
+    v[k++] = p->nu;
+    v[k++] = p->nu_b;
+    v[k++] = p->visc_scale;
+    v[k++] = p->dt;
+    v[k++] = p->adaptive;
+    v[k++] = p->cfl;
+    v[k++] = p->solver;
+    v[k++] = p->tolerance;
+    v[k++] = p->max_iterations;
+    for (a = 0; a < 3; a++) {
+        v[k++] = p->gravity[a];
+        v[k++] = p->lo[a];
+        v[k++] = p->hi[a];
+        v[k++] = p->periodic[a];
+    }
+    return fnv(FNV_START, v, (size_t)k * sizeof *v);
+}
+
+static uint64_t boundary_hash(const sph_world *w)
+{
+    uint64_t h = FNV_START;
+    int32_t a;
+    for (a = 0; a < w->p.dim; a++)
+        h = fnv(h, w->bx[a], (size_t)w->nb * sizeof(sph_real));
+    return h;
+}
+
+typedef struct header {
+    int32_t real_size, dim, solver, n, nb, nblocks;
+    uint64_t fingerprint, boundary;
+    double time, dt_last, solver_error;
+    int64_t step;
+    int32_t iterations;
+} header;
+
+/* The header's fields one by one (no padding in the file). */
+#define HEADER_FIELDS(X)                                                     \
+    X(real_size) X(dim) X(solver) X(n) X(nb) X(nblocks) X(fingerprint)       \
+    X(boundary) X(time) X(dt_last) X(solver_error) X(step) X(iterations)
+
+static size_t header_bytes(void)
+{
+    size_t n = MAGIC_LEN;
+    header h;
+#define SIZE_(f) n += sizeof h.f;
+    HEADER_FIELDS(SIZE_)
+#undef SIZE_
+    return n;
+}
+
+static void world_header(const sph_world *w, header *h)
+{
+    h->real_size = (int32_t)sizeof(sph_real);
+    h->dim = w->p.dim;
+    h->solver = w->p.solver;
+    h->n = w->n;
+    h->nb = w->nb;
+    h->nblocks = w->nblocks;
+    h->fingerprint = fingerprint(&w->p);
+    h->boundary = boundary_hash(w);
+    h->time = w->time;
+    h->dt_last = w->dt_last;
+    h->solver_error = w->solver_error;
+    h->step = w->step;
+    h->iterations = w->iterations;
+}
+
+/* The arrays after the header, in the file's order, and their bytes:
+** the one list that writing and reading follow. Returns their count. */
+#define MAX_ARRAYS 9
+static int state_arrays(const sph_world *w, void **ptr, size_t *bytes)
+{
+    const size_t n = (size_t)w->n, reals = n * sizeof(sph_real);
+    int k = 0, a;
+    for (a = 0; a < w->p.dim; a++, k++) {
+        ptr[k] = w->x[a];
+        bytes[k] = reals;
+    }
+    for (a = 0; a < w->p.dim; a++, k++) {
+        ptr[k] = w->v[a];
+        bytes[k] = reals;
+    }
+    ptr[k] = w->id;
+    bytes[k++] = n * sizeof(int32_t);
+    if (w->p.solver == SPH_SOLVER_IISPH) {
+        ptr[k] = w->press;
+        bytes[k++] = reals;
+    }
+    ptr[k] = w->partial;
+    bytes[k++] = (size_t)w->nblocks * RED_COUNT * sizeof(double);
+    return k;
+}
+
+/* Bytes of the arrays after the header. */
+static size_t body_bytes(const sph_world *w)
+{
+    void *ptr[MAX_ARRAYS];
+    size_t bytes[MAX_ARRAYS], sum = 0;
+    int k, count = state_arrays(w, ptr, bytes);
+    for (k = 0; k < count; k++)
+        sum += bytes[k];
+    return sum;
+}
+
+/* ---- writing ----------------------------------------------------------- */
+
+typedef struct writer {
+    FILE *f;
+    uint64_t hash;
+    int ok;
+} writer;
+
+static void put(writer *o, const void *data, size_t n)
+{
+    if (o->ok && n > 0 && fwrite(data, 1, n, o->f) != n)
+        o->ok = 0;
+    o->hash = fnv(o->hash, data, n);
+}
+
+int32_t sph_world_save(sph_world *w, const char *path)
+{
+    char tmp[1024];
+    writer o;
+    header h;
+    void *ptr[MAX_ARRAYS];
+    size_t bytes[MAX_ARRAYS];
+    int k, count, err = 0;
+    if (!w || !path)
+        return SPH_ERROR_ARGUMENT;
+    if (w->status != SPH_OK)
+        return SPH_ERROR_STATE;
+    if (snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp)
+        return sph__world_fail(w, SPH_ERROR_ARGUMENT,
+                               "sph_world_save: path too long: %s", path);
+    o.f = fopen(tmp, "wb");
+    if (!o.f)
+        return sph__world_fail(w, SPH_ERROR_IO, "%s: cannot write: %s", tmp,
+                               strerror(errno));
+    o.hash = FNV_START;
+    o.ok = 1;
+    world_header(w, &h);
+    put(&o, MAGIC, MAGIC_LEN);
+#define PUT_(f) put(&o, &h.f, sizeof h.f);
+    HEADER_FIELDS(PUT_)
+#undef PUT_
+    count = state_arrays(w, ptr, bytes);
+    for (k = 0; k < count; k++)
+        put(&o, ptr[k], bytes[k]);
+    {
+        uint64_t sum = o.hash;
+        put(&o, &sum, sizeof sum);
+    }
+    if (!o.ok || fflush(o.f) != 0)
+        err = errno ? errno : EIO;
+    if (fclose(o.f) != 0 && !err)
+        err = errno ? errno : EIO;
+    if (!err && rename(tmp, path) != 0)
+        err = errno ? errno : EIO;
+    if (err) {
+        remove(tmp);
+        return sph__world_fail(w, SPH_ERROR_IO, "%s: cannot write: %s",
+                               path, strerror(err));
+    }
+    return SPH_OK;
+}
+
+/* ---- reading ----------------------------------------------------------- */
+
+typedef struct reader {
+    const unsigned char *p, *end;
+} reader;
+
+static void take(reader *r, void *out, size_t n)
+{
+    memcpy(out, r->p, n);
+    r->p += n;
+}
+
+/* Reads path whole into a new block; *size its bytes. */
+static int32_t slurp(sph_world *w, const char *path, unsigned char **data,
+                     size_t *size)
+{
+    FILE *f = fopen(path, "rb");
+    long len;
+    *data = NULL;
+    if (!f)
+        return sph__world_fail(w, SPH_ERROR_IO, "%s: cannot read: %s", path,
+                               strerror(errno));
+    if (fseek(f, 0, SEEK_END) != 0 || (len = ftell(f)) < 0 ||
+        fseek(f, 0, SEEK_SET) != 0) {
+        fclose(f);
+        return sph__world_fail(w, SPH_ERROR_IO, "%s: cannot read: %s", path,
+                               strerror(errno));
+    }
+    *size = (size_t)len;
+    *data = (unsigned char *)sph__alloc(&w->alloc, *size ? *size : 1);
+    if (!*data) {
+        fclose(f);
+        return sph__world_fail(w, SPH_ERROR_NOMEM,
+                               "%s: out of memory for %ld bytes", path, len);
+    }
+    if (fread(*data, 1, *size, f) != *size) {
+        fclose(f);
+        return sph__world_fail(w, SPH_ERROR_IO, "%s: cannot read it whole",
+                               path);
+    }
+    fclose(f);
+    return SPH_OK;
+}
+
+/* Checks the file's header against the world's; SPH_OK when they match. */
+static int32_t check_header(sph_world *w, const char *path, const header *f,
+                            size_t size)
+{
+    header h;
+    world_header(w, &h);
+    if (f->real_size != h.real_size)
+        return sph__world_fail(w, SPH_ERROR_VALUE,
+                               "%s: written by a libsph of %d-byte reals, "
+                               "this one has %d", path, f->real_size,
+                               h.real_size);
+    if (f->dim != h.dim || f->n != h.n || f->nb != h.nb ||
+        f->solver != h.solver || f->nblocks != h.nblocks)
+        return sph__world_fail(
+            w, SPH_ERROR_VALUE,
+            "%s: a %d-D world of %d fluid and %d boundary particles (%s), "
+            "this scene's is %d-D with %d and %d (%s)", path, f->dim, f->n,
+            f->nb, f->solver == SPH_SOLVER_IISPH ? "iisph" : "wcsph", h.dim,
+            h.n, h.nb, h.solver == SPH_SOLVER_IISPH ? "iisph" : "wcsph");
+    if (f->fingerprint != h.fingerprint || f->boundary != h.boundary)
+        return sph__world_fail(
+            w, SPH_ERROR_VALUE,
+            "%s: written by a world whose %s differ from this scene's "
+            "(only simulation.end_time, simulation.threads and [output] may "
+            "change on a restart)", path,
+            f->fingerprint != h.fingerprint
+                ? "[simulation], [fluid] or [container] settings"
+                : "walls or obstacles");
+    if (size != header_bytes() + body_bytes(w) + sizeof(uint64_t))
+        return sph__world_fail(w, SPH_ERROR_VALUE,
+                               "%s: %zu bytes, a whole checkpoint of this "
+                               "world has %zu", path, size,
+                               header_bytes() + body_bytes(w) +
+                                   sizeof(uint64_t));
+    if (!(f->time >= 0) || f->step < 0)
+        return sph__world_fail(w, SPH_ERROR_VALUE,
+                               "%s: bad time %g or step %lld", path, f->time,
+                               (long long)f->step);
+    return SPH_OK;
+}
+
+/* Every position inside the fluid's box (as a step leaves them: the grid
+** indexes them), every velocity and pressure finite. body: the arrays as
+** in the file, x[dim][n], v[dim][n], id[n], press[n] (not aligned: read
+** by memcpy). */
+static int32_t check_values(sph_world *w, const char *path,
+                            const unsigned char *body, int iisph)
+{
+    const size_t n = (size_t)w->n, dim = (size_t)w->p.dim;
+    const size_t press_at = 2 * dim * n * sizeof(sph_real) +
+                            n * sizeof(int32_t);
+    size_t a, i;
+    for (a = 0; a < 2 * dim + (iisph ? 1 : 0); a++)
+        for (i = 0; i < n; i++) {
+            sph_real v;
+            const unsigned char *at =
+                a < 2 * dim ? body + (a * n + i) * sizeof v
+                            : body + press_at + i * sizeof v;
+            int ok;
+            memcpy(&v, at, sizeof v);
+            ok = a < dim ? (double)v >= w->p.lo[a] && (double)v <= w->p.hi[a]
+                         : isfinite((double)v);
+            if (!ok)
+                return sph__world_fail(
+                    w, SPH_ERROR_VALUE, "%s: %s of slot %zu is %g%s", path,
+                    a < dim       ? "a position"
+                    : a < 2 * dim ? "a velocity"
+                                  : "a pressure",
+                    i, (double)v, a < dim ? ", outside the container" : "");
+        }
+    return SPH_OK;
+}
+
+/* The ids must be a permutation of 0 .. n-1 (reads go through them). */
+static int32_t check_ids(sph_world *w, const char *path, const int32_t *id)
+{
+    int32_t i, bad = -1;
+    int32_t *seen = (int32_t *)sph__calloc(&w->alloc,
+                                           (size_t)(w->n > 0 ? w->n : 1),
+                                           sizeof *seen);
+    if (!seen)
+        return sph__world_fail(w, SPH_ERROR_NOMEM, "%s: out of memory",
+                               path);
+    for (i = 0; i < w->n && bad < 0; i++) {
+        if (id[i] < 0 || id[i] >= w->n || seen[id[i]])
+            bad = i;
+        else
+            seen[id[i]] = 1;
+    }
+    sph__free(&w->alloc, seen);
+    if (bad >= 0)
+        return sph__world_fail(w, SPH_ERROR_VALUE,
+                               "%s: particle ids are not a permutation "
+                               "(slot %d)", path, bad);
+    return SPH_OK;
+}
+
+int32_t sph_world_restore(sph_world *w, const char *path)
+{
+    unsigned char *data;
+    size_t size = 0, hb = header_bytes();
+    header f;
+    reader r;
+    void *ptr[MAX_ARRAYS];
+    size_t bytes[MAX_ARRAYS];
+    int32_t rc;
+    int k, count;
+    uint64_t sum;
+    if (!w || !path)
+        return SPH_ERROR_ARGUMENT;
+    if (w->status != SPH_OK)
+        return SPH_ERROR_STATE;
+    rc = slurp(w, path, &data, &size);
+    if (rc != SPH_OK) {
+        sph__free(&w->alloc, data);
+        return rc;
+    }
+    r.p = data;
+    r.end = data + size;
+    if (size < hb + sizeof sum || memcmp(data, MAGIC, MAGIC_LEN) != 0) {
+        sph__free(&w->alloc, data);
+        return sph__world_fail(w, SPH_ERROR_VALUE,
+                               "%s: not a libsph checkpoint (%s)", path,
+                               size < hb + sizeof sum ? "too short"
+                                                      : "no " MAGIC " mark");
+    }
+    r.p += MAGIC_LEN;
+#define TAKE_(fld) take(&r, &f.fld, sizeof f.fld);
+    HEADER_FIELDS(TAKE_)
+#undef TAKE_
+    rc = check_header(w, path, &f, size);
+    if (rc == SPH_OK) {
+        memcpy(&sum, r.end - sizeof sum, sizeof sum);
+        if (sum != fnv(FNV_START, data, size - sizeof sum))
+            rc = sph__world_fail(w, SPH_ERROR_VALUE,
+                                 "%s: damaged (its checksum differs)", path);
+    }
+    if (rc == SPH_OK) {
+        const unsigned char *ids = r.p + 2 * (size_t)f.dim * (size_t)f.n *
+                                             sizeof(sph_real);
+        int32_t *id = (int32_t *)sph__alloc(
+            &w->alloc, (size_t)(f.n > 0 ? f.n : 1) * sizeof *id);
+        if (!id)
+            rc = sph__world_fail(w, SPH_ERROR_NOMEM, "%s: out of memory",
+                                 path);
+        else {
+            memcpy(id, ids, (size_t)f.n * sizeof *id);
+            rc = check_ids(w, path, id);
+            sph__free(&w->alloc, id);
+        }
+    }
+    if (rc == SPH_OK)
+        rc = check_values(w, path, r.p, f.solver == SPH_SOLVER_IISPH);
+    if (rc != SPH_OK) { /* the world is as it was */
+        sph__free(&w->alloc, data);
+        return rc;
+    }
+    /* all but the partials, which the binning's density pass would
+       overwrite */
+    count = state_arrays(w, ptr, bytes);
+    for (k = 0; k < count - 1; k++)
+        take(&r, ptr[k], bytes[k]);
+    w->time = f.time;
+    w->step = f.step;
+    w->dt_last = f.dt_last;
+    w->iterations = f.iterations;
+    w->solver_error = f.solver_error;
+    /* the saved slots are in the order of the saved grid: binning keeps
+       it, and the sums are the saved world's */
+    sph__world_rebin(w);
+    take(&r, ptr[count - 1], bytes[count - 1]);
+    sph__stats_reduce(w);
+    memset(&w->timings, 0, sizeof w->timings);
+    sph__free(&w->alloc, data);
+    return SPH_OK;
+}
