@@ -7,6 +7,7 @@
 #   make bench           benchmark table (build/bench.csv)
 #   make bench-splishsplash  the same cases against SPlisHSPlasH
 #   make validate        validation against experiment and theory
+#   make install         sph, sph.h, libsph.a/.so and libsph.pc under PREFIX
 #   make OPENMP=0        serial library
 #   make CC=clang        any C99 compiler with OpenMP
 
@@ -43,7 +44,7 @@ HEADERS := include/sph.h $(wildcard csrc/*.h) $(wildcard csrc/cli/*.h)
 TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 
-.PHONY: fuzz bench-bridge bench-splishsplash scene-docs all test test-c test-python test-ros asan bench validate clean cmocka venv
+.PHONY: install fuzz bench-bridge bench-splishsplash scene-docs all test test-c test-python test-ros asan bench validate clean cmocka venv
 
 all: $(SPH_BIN) $(BUILD)/libsph.a $(BUILD)/libsph.so
 
@@ -55,11 +56,37 @@ $(BUILD)/libsph.a: $(LIB_OBJ)
 	@rm -f $@
 	ar rcs $@ $^
 
+# The shared library names its ABI's major version (libsph.so.1): a program
+# linked against it needs no rebuild while the major version stands.
+VERSION := $(shell sed -n 's/^\#define SPH_VERSION_STRING "\(.*\)"/\1/p' include/sph.h)
+SONAME  := libsph.so.$(firstword $(subst ., ,$(VERSION)))
+
 $(BUILD)/libsph.so: $(LIB_OBJ)
-	$(CC) $(ALLFLAGS) -shared -o $@ $^ $(LDLIBS)
+	$(CC) $(ALLFLAGS) -shared -Wl,-soname,$(SONAME) -o $@ $^ $(LDLIBS)
 
 $(SPH_BIN): $(CLI_OBJ) $(BUILD)/libsph.a
 	$(CC) $(ALLFLAGS) -o $@ $(CLI_OBJ) $(BUILD)/libsph.a $(LDLIBS)
+
+# ---- install -------------------------------------------------------------
+
+PREFIX  ?= /usr/local
+DESTDIR ?=
+LIBDIR  := $(DESTDIR)$(PREFIX)/lib
+install: all
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/include \
+	    $(LIBDIR)/pkgconfig
+	install -m 755 $(SPH_BIN) $(DESTDIR)$(PREFIX)/bin/sph
+	install -m 644 include/sph.h $(DESTDIR)$(PREFIX)/include/sph.h
+	install -m 644 $(BUILD)/libsph.a $(LIBDIR)/libsph.a
+	install -m 755 $(BUILD)/libsph.so $(LIBDIR)/libsph.so.$(VERSION)
+	ln -sf libsph.so.$(VERSION) $(LIBDIR)/$(SONAME)
+	ln -sf $(SONAME) $(LIBDIR)/libsph.so
+	printf '%s\n' 'prefix=$(PREFIX)' 'libdir=$${prefix}/lib' \
+	    'includedir=$${prefix}/include' '' 'Name: libsph' \
+	    'Description: Smoothed Particle Hydrodynamics for liquids (C99, OpenMP)' \
+	    'Version: $(VERSION)' 'Cflags: -I$${includedir}' \
+	    'Libs: -L$${libdir} -lsph' 'Libs.private: $(OMPFLAG) $(LDLIBS)' \
+	    > $(LIBDIR)/pkgconfig/libsph.pc
 
 # ---- benchmark -----------------------------------------------------------
 
@@ -100,7 +127,7 @@ venv: $(VENV)/.stamp
 
 test-python: all $(VENV)/.stamp test-ros
 	SPH_LIBRARY=$(CURDIR)/$(BUILD)/libsph.so $(VENV)/bin/python -m pytest -q \
-	    bridge/tests tests/validation tests/test_readme.py \
+	    bridge/tests tests/validation tests/test_readme.py tests/test_install.py \
 	    --ignore=bridge/tests/test_node.py
 
 # The rclpy node on ROS 2 Jazzy's own rclpy and Fast DDS (the ros-jazzy-*
