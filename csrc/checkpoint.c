@@ -239,7 +239,8 @@ typedef struct reader {
 
 static void take(reader *r, void *out, size_t n)
 {
-    memcpy(out, r->p, n);
+    if (n > 0) /* an empty array may have no block */
+        memcpy(out, r->p, n);
     r->p += n;
 }
 
