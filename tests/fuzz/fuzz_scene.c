@@ -45,7 +45,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     def.overrides = sets;
     def.override_count = count;
     def.threads = 1;
-    def.memory_limit = 16 << 20;
+    def.memory_limit = 4 << 20; /* small worlds: many inputs a second */
     rc = sph_world_create(&def, &w);
     if (rc != SPH_OK) {
         const char *msg = sph_world_errmsg(w);
