@@ -310,7 +310,8 @@ static int32_t check_header(sph_world *w, const char *path, const header *f,
                                "world has %zu", path, size,
                                header_bytes() + body_bytes(w) +
                                    sizeof(uint64_t));
-    if (!(f->time >= 0) || f->step < 0)
+    if (!(f->time >= 0 && isfinite(f->time) && isfinite(f->dt_last)) ||
+        f->step < 0)
         return sph__world_fail(w, SPH_ERROR_VALUE,
                                "%s: bad time %g or step %lld", path, f->time,
                                (long long)f->step);
