@@ -43,6 +43,8 @@ class BridgeParams:
     threads: int = 0                  # OpenMP threads; 0: default
     threaded: str = "auto"            # auto | always | never: worker thread
     publish_clock: bool = False       # /clock from the simulation; stamps too
+    checkpoint: str = ""              # the file ~/save writes; "": none
+    restart: str = ""                 # a checkpoint to start (and reset) from
 
     @classmethod
     def from_values(cls, values: dict) -> "BridgeParams":
@@ -139,8 +141,17 @@ class BridgeCore:
 
     # -- world --------------------------------------------------------------
     def _new_world(self) -> None:
-        self.world = World(self.params.scene_file, overrides=self.overrides,
-                           threads=self.params.threads)
+        """The start state: the scene at t = 0, or the restart checkpoint
+        (a file that does not fit raises SphError naming it)."""
+        world = World(self.params.scene_file, overrides=self.overrides,
+                      threads=self.params.threads)
+        if self.params.restart:
+            try:
+                world.restore(self.params.restart)
+            except SphError:
+                world.close()
+                raise
+        self.world = world
         self.error = None
         self.boundary_live = self.world.dynamic_walls
         self._anchor()
@@ -282,7 +293,8 @@ class BridgeCore:
 
     # -- services -----------------------------------------------------------
     def reset(self) -> tuple[bool, str]:
-        """~/reset (std_srvs/Trigger): rebuilds the world from the scene."""
+        """~/reset (std_srvs/Trigger): rebuilds the world from the scene
+        (and the restart checkpoint, if one is set)."""
         worker = self._worker is not None
         self._stop.set()
         if worker:
@@ -298,7 +310,23 @@ class BridgeCore:
         if worker:
             self.start_worker()
         return True, (f"reset {self.params.scene_file}: "
-                      f"{self.world.fluid_count} fluid particles at t = 0")
+                      f"{self.world.fluid_count} fluid particles at t = "
+                      f"{self.world.time:.6g}")
+
+    def save(self) -> tuple[bool, str]:
+        """~/save (std_srvs/Trigger): writes the current state to the
+        checkpoint parameter's file (whole or not at all); a node started
+        with restart:=that file goes on from it."""
+        path = self.params.checkpoint
+        if not path:
+            return False, "save: set the checkpoint parameter to a file"
+        with self._lock:
+            try:
+                self.world.save(path)
+            except SphError as e:
+                return False, f"save failed: {e.message}"
+            t, step = self.world.time, self.world.step_count
+        return True, f"saved step {step}, t = {t:.6g} s, to {path}"
 
     def set_paused(self, paused: bool) -> tuple[bool, str]:
         """~/pause (std_srvs/SetBool): true pauses, false resumes."""
@@ -312,7 +340,7 @@ class BridgeCore:
 
     # the parameters update() may change while the core runs
     LIVE = ("publish_rate", "steps_per_publish", "realtime_factor",
-            "frame_id")
+            "frame_id", "checkpoint")
 
     def update(self, params: BridgeParams) -> None:
         """Takes new parameters that differ from the current ones only in

@@ -8,14 +8,16 @@ Parameters: scene_file (read-only), topic (sph/particles), frame_id (sph),
 publish_rate [Hz], steps_per_publish, realtime_factor, reliability
 (reliable | best_effort; keep-last 1), threads, threaded (auto | always |
 never), publish_clock (false: stamps from the node's clock; true: the
-simulation's time on /clock, and as the stamps). publish_rate,
-steps_per_publish, realtime_factor and frame_id may be changed while it
-runs (ros2 param set); the others are read-only. The boundary is
+simulation's time on /clock, and as the stamps), checkpoint (the file
+~/save writes), restart (a checkpoint of this scene to start from).
+publish_rate, steps_per_publish, realtime_factor, frame_id and checkpoint
+may be changed while it runs (ros2 param set); the others are read-only. The boundary is
 published on /sph/boundary with transient-local durability, so late
 subscribers get it: once per world, or with dynamic walls
 (fluid.boundary_pressure = dynamic) with each new state, stamped as its
-fluid cloud. Services: ~/reset (std_srvs/Trigger) and ~/pause
-(std_srvs/SetBool).
+fluid cloud. Services: ~/reset (std_srvs/Trigger: back to the start
+state), ~/pause (std_srvs/SetBool) and ~/save (std_srvs/Trigger: the
+state to the checkpoint file).
 
 All the logic is in core.BridgeCore, tested without ROS; this layer only
 maps it onto rclpy (tests/test_node_standin.py checks the mapping against
@@ -43,6 +45,8 @@ DESCRIPTIONS = {
     "threads": "OpenMP threads (0: default)",
     "threaded": "auto | always | never: stepping in a worker thread",
     "publish_clock": "the simulation's time on /clock and as the stamps",
+    "checkpoint": "the file ~/save writes the state to",
+    "restart": "a checkpoint of this scene to start (and reset) from",
 }
 
 
@@ -100,6 +104,7 @@ def _make_node():
                 publish_time=self._publish_time)
             self.create_service(Trigger, "~/reset", self._reset)
             self.create_service(SetBool, "~/pause", self._pause)
+            self.create_service(Trigger, "~/save", self._save)
             self.timer = self.create_timer(self.core.period, self._tick)
             self.add_on_set_parameters_callback(self._on_set_parameters)
             w = self.core.world
@@ -137,6 +142,10 @@ def _make_node():
         def _pause(self, request, response):
             response.success, response.message = \
                 self.core.set_paused(request.data)
+            return response
+
+        def _save(self, request, response):
+            response.success, response.message = self.core.save()
             return response
 
         def destroy_node(self):

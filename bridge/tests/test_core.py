@@ -9,7 +9,7 @@ import time
 import numpy as np
 import pytest
 
-from sph_bridge.binding import BOUNDARY
+from sph_bridge.binding import BOUNDARY, SphError
 from sph_bridge.core import BridgeCore, BridgeParams
 from sph_bridge.pointcloud import rosbags_family, unpack
 
@@ -197,6 +197,43 @@ def test_pause_and_reset(hydro):
     core.tick()
     assert len(sink.boundaries) == 2           # once per world
     core.stop()
+
+
+def test_save_restart_and_reset(hydro, tmp_path):
+    """~/save writes the state; a core started with restart:= that file
+    publishes the saved state first and steps on as the saved core did,
+    bit for bit; its reset goes back to the checkpoint. Errors come back
+    as (False, message), or as SphError naming the file at the start."""
+    path = tmp_path / "hydro.ckpt"
+    core, sink = make(hydro, steps_per_publish=7, threaded="never")
+    ok, msg = core.save()
+    assert not ok and "checkpoint parameter" in msg
+    core.update(dataclasses.replace(core.params, checkpoint=str(path)))
+    core.tick()
+    ok, msg = core.save()
+    assert ok and msg.startswith("saved step 7, t = ") and str(path) in msg
+    core.tick()
+    want = unpack(sink.clouds[-1].data).tobytes()
+    core.stop()
+
+    again, sink2 = make(hydro, steps_per_publish=7, threaded="never",
+                        restart=str(path))
+    assert again.world.step_count == 7
+    pts = unpack(again.latest()[2])
+    assert pts.tobytes() == unpack(sink.clouds[0].data).tobytes()
+    again.tick()
+    assert again.world.step_count == 14
+    assert unpack(sink2.clouds[-1].data).tobytes() == want
+    ok, msg = again.reset()
+    assert ok and again.world.step_count == 7 and "at t = " in msg
+    again.stop()
+
+    with pytest.raises(SphError, match="cannot read"):
+        make(hydro, restart=str(tmp_path / "none.ckpt"))
+    broken, _ = make(hydro, checkpoint=str(tmp_path / "no" / "dir.ckpt"))
+    ok, msg = broken.save()
+    assert not ok and "save failed" in msg and "cannot write" in msg
+    broken.stop()
 
 
 def test_realtime_factor(hydro):

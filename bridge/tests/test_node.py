@@ -412,6 +412,23 @@ def test_services_pause_and_reset(bridge):
     assert spin_until(ex, lambda: node.core.boundary_published == 2)
 
 
+def test_save_service(bridge, tmp_path, hydro):
+    """~/save over DDS writes a checkpoint that a World of the scene
+    restores at the step the service named."""
+    path = tmp_path / "node.ckpt"
+    node, probe, ex = bridge(publish_rate=50.0, steps_per_publish=3,
+                             checkpoint=str(path))
+    save = probe.create_client(Trigger, "/sph_bridge/save")
+    assert spin_until(ex, lambda: node.core.world.step_count >= 6)
+    r = call(ex, save, Trigger.Request())
+    assert r.success, r.message
+    step = int(r.message.split()[2].rstrip(","))
+    assert step >= 6 and step % 3 == 0
+    with World(hydro) as w:
+        w.restore(path)
+        assert w.step_count == step
+
+
 def test_publish_clock(bridge):
     """publish_clock:=true: /clock carries the simulation's time, the
     clouds are stamped with it, and a node on use_sim_time reads it as

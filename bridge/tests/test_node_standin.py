@@ -205,8 +205,10 @@ def test_parameters_publishers_timer(standin, hydro):
     assert sorted(node.parameters) == sorted(
         ["scene_file", "topic", "frame_id", "publish_rate",
          "steps_per_publish", "realtime_factor", "reliability", "threads",
-         "threaded", "publish_clock"])
+         "threaded", "publish_clock", "checkpoint", "restart"])
     assert node.descriptors["scene_file"].read_only
+    assert node.descriptors["restart"].read_only
+    assert not node.descriptors["checkpoint"].read_only
     assert node.get_parameter("topic").value == "sph/particles"
     cloud, boundary = node.publishers
     assert (cloud.topic, boundary.topic) == ("sph/particles",
@@ -278,7 +280,8 @@ def test_publish_clock(standin, hydro):
 def test_pause_and_reset_services(standin, hydro):
     from std_srvs.srv import SetBool, Trigger
     node = _node(standin, scene_file=str(hydro))
-    assert set(node.services) == {"~/reset", "~/pause"}
+    assert set(node.services) == {"~/reset", "~/pause", "~/save"}
+    assert node.services["~/save"][0] is Trigger
     assert node.services["~/reset"][0] is Trigger
     pause_type, pause = node.services["~/pause"]
     assert pause_type is SetBool
