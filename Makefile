@@ -3,7 +3,8 @@
 #   make                 ./sph, build/libsph.a, build/libsph.so
 #   make test            C tests (cmocka) and Python tests (pytest)
 #   make asan            the C tests under address and UB sanitizers
-#   make fuzz            libFuzzer on the scene reader (clang; FUZZ_SECONDS)
+#   make fuzz            libFuzzer on the scene reader or, FUZZ_TARGET=
+#                        checkpoint, the checkpoint reader (clang)
 #   make bench           benchmark table (build/bench.csv)
 #   make bench-splishsplash  the same cases against SPlisHSPlasH
 #   make validate        validation against experiment and theory
@@ -175,25 +176,37 @@ asan: cmocka
 	@set -e; for t in $(TEST_SRC:tests/%.c=build/asan/tests/%); do \
 	    echo "== $$t (asan)"; SPH_CLI=./build/asan/sph ./$$t; done
 
-# Coverage-guided fuzzing of the scene reader and world builder
-# (tests/fuzz/fuzz_scene.c) with clang's libFuzzer under the address and
-# UB sanitizers, for FUZZ_SECONDS; the corpus starts from the scenes and
-# grows in build/fuzz/corpus, a crashing input is left in build/fuzz/.
+# Coverage-guided fuzzing with clang's libFuzzer under the address and UB
+# sanitizers, for FUZZ_SECONDS: FUZZ_TARGET=scene (tests/fuzz/fuzz_scene.c,
+# the scene reader and world builder; its corpus starts from the scenes)
+# or checkpoint (fuzz_checkpoint.c, sph_world_restore; from a checkpoint
+# the CLI writes). The corpus grows in build/fuzz/TARGET/, a crashing
+# input is left in build/fuzz/.
 FUZZ_SECONDS ?= 600
+FUZZ_TARGET ?= scene
 FUZZ := $(BUILD)/fuzz
+FUZZ_CORPUS := $(FUZZ)/$(FUZZ_TARGET)
 fuzz: $(SPH_BIN)
-	@mkdir -p $(FUZZ)/corpus
+	@mkdir -p $(FUZZ_CORPUS)
 	clang $(WARN) -Wno-pass-failed -g -O1 -fopenmp -Iinclude -Icsrc \
 	    -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
-	    -o $(FUZZ)/fuzz_scene tests/fuzz/fuzz_scene.c $(LIB_SRC) $(LDLIBS)
-	cp scenes/*.ini tests/validation/scenes/*.ini $(FUZZ)/corpus/
+	    -o $(FUZZ)/fuzz_$(FUZZ_TARGET) tests/fuzz/fuzz_$(FUZZ_TARGET).c \
+	    $(LIB_SRC) $(LDLIBS)
+ifeq ($(FUZZ_TARGET),checkpoint)
+	./$(SPH_BIN) scenes/single_particle_2d.ini --steps 3 --quiet \
+	    --out $(FUZZ)/run --checkpoint $(FUZZ_CORPUS)/seed.bin
+	$(FUZZ)/fuzz_checkpoint -max_total_time=$(FUZZ_SECONDS) -timeout=20 \
+	    -artifact_prefix=$(FUZZ)/ $(FUZZ_CORPUS)
+else
+	cp scenes/*.ini tests/validation/scenes/*.ini $(FUZZ_CORPUS)/
 	printf '%s\n%%%%\n%s\n' "$$(cat scenes/hydrostatic_2d.ini)" \
-	    'fluid_block[0].max=0.1 0.05' > $(FUZZ)/corpus/overrides.ini
+	    'fluid_block[0].max=0.1 0.05' > $(FUZZ_CORPUS)/overrides.ini
 	./$(SPH_BIN) --keys | awk -F'`' 'NF > 2 { split($$2, k, "."); \
 	    print "\"" k[2] "\""; print "\"[" k[1] "]\""; print "\"" $$2 "=\"" }' \
 	    | sort -u > $(FUZZ)/keys.dict
 	$(FUZZ)/fuzz_scene -dict=$(FUZZ)/keys.dict -max_total_time=$(FUZZ_SECONDS) \
-	    -timeout=20 -max_len=4096 -artifact_prefix=$(FUZZ)/ $(FUZZ)/corpus
+	    -timeout=20 -max_len=4096 -artifact_prefix=$(FUZZ)/ $(FUZZ_CORPUS)
+endif
 
 # Regenerates the key table in scenes/README.md from ./sph --keys.
 scene-docs: $(SPH_BIN)
