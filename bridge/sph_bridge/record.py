@@ -7,7 +7,10 @@ pressure change) with each cloud, at the same timestamp.
 
     python -m sph_bridge.record SCENE.ini BAG_DIR [--steps N | --end-time T]
         [--every K] [--set section.key=value ...] [--frame-id sph]
-        [--topic /sph/particles] [--threads N]
+        [--topic /sph/particles] [--threads N] [--restart CHECKPOINT]
+
+--restart starts from a checkpoint of the scene (sph --checkpoint, the
+node's ~/save, World.save); --steps then counts the steps after it.
 
 Message stamps, and the bag's timestamps, are the start of recording plus
 the simulated time, so the bag plays back at the simulated pace.
@@ -20,7 +23,7 @@ import pathlib
 import sys
 import time
 
-from .binding import BOUNDARY, World
+from .binding import BOUNDARY, SphError, World
 from .pointcloud import CloudPacker, make_cloud, point_fields, rosbags_family
 
 MSGTYPE = "sensor_msgs/msg/PointCloud2"
@@ -87,9 +90,19 @@ class BagRecorder:
 
 def record(scene, bag_dir, steps=None, end_time=None, every: int = 1,
            overrides=(), topic="/sph/particles", frame_id="sph",
-           threads: int = 0) -> int:
-    """Runs the scene and records it; returns the number of clouds."""
+           threads: int = 0, restart=None) -> int:
+    """Runs the scene (from the checkpoint restart, if given) and records
+    it; returns the number of clouds."""
     w = World(scene, overrides=list(overrides), threads=threads)
+    try:
+        if restart is not None:
+            w.restore(restart)
+    except BaseException:
+        w.close()
+        raise
+    start = w.step_count              # clouds every K steps from here
+    if steps is not None:
+        steps += start
     t_end = end_time if end_time is not None else w.number("simulation.end_time")
     live = w.dynamic_walls
     try:
@@ -102,9 +115,9 @@ def record(scene, bag_dir, steps=None, end_time=None, every: int = 1,
             while ((steps is None and w.time < t_end * (1 - 1e-12)) or
                    (steps is not None and w.step_count < steps)):
                 w.step()
-                if w.step_count % every == 0:
+                if (w.step_count - start) % every == 0:
                     write()
-            if w.step_count % every != 0:
+            if (w.step_count - start) % every != 0:
                 write()
             return bag.count
     finally:
@@ -124,13 +137,18 @@ def main(argv=None) -> int:
     ap.add_argument("--topic", default="/sph/particles")
     ap.add_argument("--frame-id", default="sph")
     ap.add_argument("--threads", type=int, default=0)
+    ap.add_argument("--restart", help="a checkpoint of the scene to start from")
     a = ap.parse_args(argv)
     if pathlib.Path(a.bag_dir).exists():
         print(f"record: {a.bag_dir} exists; rosbag2 writes a new directory",
               file=sys.stderr)
         return 2
-    n = record(a.scene, a.bag_dir, a.steps, a.end_time, a.every, a.sets,
-               a.topic, a.frame_id, a.threads)
+    try:
+        n = record(a.scene, a.bag_dir, a.steps, a.end_time, a.every, a.sets,
+                   a.topic, a.frame_id, a.threads, a.restart)
+    except SphError as e:
+        print(f"record: {e.message}", file=sys.stderr)
+        return 2
     print(f"{a.bag_dir}: {n} clouds on {a.topic}, boundary on /sph/boundary")
     return 0
 

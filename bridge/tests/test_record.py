@@ -103,6 +103,36 @@ def test_dynamic_walls_boundary_with_each_cloud(hydro, tmp_path):
     assert want[-1].max() > 0 and not np.array_equal(want[0], want[-1])
 
 
+def test_restart_from_a_checkpoint(hydro, tmp_path, capsys):
+    """--restart: the bag begins with the checkpoint's state and goes on
+    as the saved world did; --steps counts from the checkpoint. A foreign
+    checkpoint is refused naming the file, before a bag is made."""
+    from rosbags.rosbag2 import Reader
+    from rosbags.typesys import Stores, get_typestore
+
+    from sph_bridge.binding import World
+    ck = tmp_path / "hydro.ckpt"
+    with World(hydro) as w:
+        w.step(7)
+        w.save(ck)
+        first = w.positions().astype(np.float32)
+        w.step(10)
+        last = w.positions().astype(np.float32)
+    n = record(hydro, tmp_path / "bag", steps=10, every=5, restart=ck)
+    assert n == 3
+    ts = get_typestore(Stores.ROS2_JAZZY)
+    with Reader(tmp_path / "bag") as r:
+        clouds = [ts.deserialize_cdr(raw, c.msgtype)
+                  for c, _, raw in r.messages() if c.topic == "/sph/particles"]
+    for msg, want in ((clouds[0], first), (clouds[-1], last)):
+        p = unpack(msg.data)
+        assert np.array_equal(np.stack([p["x"], p["y"], p["z"]], 1), want)
+    assert main([str(hydro), str(tmp_path / "bad"), "--steps", "1",
+                 "--restart", str(ck), "--set", "fluid.stiffness=1e3"]) == 2
+    assert "hydro.ckpt" in capsys.readouterr().err
+    assert not (tmp_path / "bad").exists()
+
+
 def test_cli_refuses_existing(hydro, tmp_path, capsys):
     (tmp_path / "exists").mkdir()
     assert main([str(hydro), str(tmp_path / "exists"), "--steps", "1"]) == 2
