@@ -6,7 +6,10 @@ subscriber on Cyclone DDS receives sensor_msgs/PointCloud2.
 
     python -m sph_bridge.dds SCENE.ini [--rate 30] [--steps-per-publish 10]
         [--count N] [--topic /sph/particles] [--boundary-topic /sph/boundary]
-        [--set section.key=value ...]
+        [--set section.key=value ...] [--restart CHECKPOINT]
+
+--restart starts from a checkpoint of the scene (sph --checkpoint, the
+node's ~/save, World.save).
 
 The boundary goes on rt/sph/boundary, reliable and transient-local as the
 node offers it: once, or with dynamic walls (fluid.boundary_pressure =
@@ -31,7 +34,7 @@ from dataclasses import dataclass, field
 from cyclonedds.idl import IdlStruct
 from cyclonedds.idl.types import int32, sequence, uint8, uint32
 
-from .binding import BOUNDARY, World
+from .binding import BOUNDARY, SphError, World
 from .pointcloud import FIELD_NAMES, FLOAT32, POINT_STEP, CloudPacker
 
 
@@ -166,8 +169,16 @@ def main(argv=None) -> int:
     ap.add_argument("--wait-subscriber", type=float, default=0.0,
                     help="seconds to wait for a subscriber before sending")
     ap.add_argument("--set", action="append", default=[], dest="sets")
+    ap.add_argument("--restart", help="a checkpoint of the scene to start from")
     a = ap.parse_args(argv)
     w = World(a.scene, overrides=a.sets)
+    if a.restart:
+        try:
+            w.restore(a.restart)
+        except SphError as e:
+            print(f"dds: {e.message}", file=sys.stderr)
+            w.close()
+            return 2
     pub = DdsPublisher(a.topic, reliable=not a.best_effort)
     # as the node offers it: late readers get the newest boundary
     boundary_pub = DdsPublisher(a.boundary_topic, transient_local=True,

@@ -128,3 +128,36 @@ def test_boundary_reaches_late_reader(hydro, loopback_dds):
     got = json.loads(out.strip().splitlines()[-1])["samples"]
     assert len(got) == 1
     assert (got[0]["width"], got[0]["stamp"]) == (nb, 42)
+
+
+def test_main_restarts_from_a_checkpoint(hydro, tmp_path, monkeypatch,
+                                         capsys):
+    """--restart: the loop gets the world at the checkpoint's step, its
+    positions the saved ones; a foreign checkpoint exits 2 naming the file
+    before any publisher is made. (Publishers and loop stand in.)"""
+    ck = tmp_path / "hydro.ckpt"
+    with World(hydro) as w:
+        w.step(6)
+        w.save(ck)
+        want = w.positions()
+    seen, made = [], []
+
+    class Publisher:
+        def __init__(self, *a, **kw):
+            made.append(a)
+            self.participant = None
+
+        def matched(self):
+            return 1
+
+    def fake_run(world, *args):
+        seen.append((world.step_count, world.positions()))
+        return 0
+    monkeypatch.setattr(dds, "DdsPublisher", Publisher)
+    monkeypatch.setattr(dds, "run", fake_run)
+    assert dds.main([str(hydro), "--restart", str(ck)]) == 0
+    assert seen[0][0] == 6 and np.array_equal(seen[0][1], want)
+    made.clear()
+    assert dds.main([str(hydro), "--restart", str(ck),
+                     "--set", "fluid.stiffness=1e3"]) == 2
+    assert "hydro.ckpt" in capsys.readouterr().err and made == []
