@@ -281,6 +281,7 @@ static int32_t check_header(sph_world *w, const char *path, const header *f,
                             size_t size)
 {
     header h;
+    size_t whole;
     world_header(w, &h);
     if (f->real_size != h.real_size)
         return sph__world_fail(w, SPH_ERROR_VALUE,
@@ -304,12 +305,11 @@ static int32_t check_header(sph_world *w, const char *path, const header *f,
             f->fingerprint != h.fingerprint
                 ? "[simulation], [fluid] or [container] settings"
                 : "walls or obstacles");
-    if (size != header_bytes() + body_bytes(w) + sizeof(uint64_t))
+    whole = header_bytes() + body_bytes(w) + sizeof(uint64_t);
+    if (size != whole)
         return sph__world_fail(w, SPH_ERROR_VALUE,
                                "%s: %zu bytes, a whole checkpoint of this "
-                               "world has %zu", path, size,
-                               header_bytes() + body_bytes(w) +
-                                   sizeof(uint64_t));
+                               "world has %zu", path, size, whole);
     if (!(f->time >= 0 && isfinite(f->time) && isfinite(f->dt_last)) ||
         f->step < 0)
         return sph__world_fail(w, SPH_ERROR_VALUE,
@@ -350,10 +350,12 @@ static int32_t check_values(sph_world *w, const char *path,
     return SPH_OK;
 }
 
-/* The ids must be a permutation of 0 .. n-1 (reads go through them). */
-static int32_t check_ids(sph_world *w, const char *path, const int32_t *id)
+/* The ids must be a permutation of 0 .. n-1 (reads go through them).
+** ids: as in the file (not aligned: read by memcpy). */
+static int32_t check_ids(sph_world *w, const char *path,
+                         const unsigned char *ids)
 {
-    int32_t i, bad = -1;
+    int32_t i, id, bad = -1;
     int32_t *seen = (int32_t *)sph__calloc(&w->alloc,
                                            (size_t)(w->n > 0 ? w->n : 1),
                                            sizeof *seen);
@@ -361,10 +363,11 @@ static int32_t check_ids(sph_world *w, const char *path, const int32_t *id)
         return sph__world_fail(w, SPH_ERROR_NOMEM, "%s: out of memory",
                                path);
     for (i = 0; i < w->n && bad < 0; i++) {
-        if (id[i] < 0 || id[i] >= w->n || seen[id[i]])
+        memcpy(&id, ids + (size_t)i * sizeof id, sizeof id);
+        if (id < 0 || id >= w->n || seen[id])
             bad = i;
         else
-            seen[id[i]] = 1;
+            seen[id] = 1;
     }
     sph__free(&w->alloc, seen);
     if (bad >= 0)
@@ -414,20 +417,9 @@ int32_t sph_world_restore(sph_world *w, const char *path)
             rc = sph__world_fail(w, SPH_ERROR_VALUE,
                                  "%s: damaged (its checksum differs)", path);
     }
-    if (rc == SPH_OK) {
-        const unsigned char *ids = r.p + 2 * (size_t)f.dim * (size_t)f.n *
-                                             sizeof(sph_real);
-        int32_t *id = (int32_t *)sph__alloc(
-            &w->alloc, (size_t)(f.n > 0 ? f.n : 1) * sizeof *id);
-        if (!id)
-            rc = sph__world_fail(w, SPH_ERROR_NOMEM, "%s: out of memory",
-                                 path);
-        else {
-            memcpy(id, ids, (size_t)f.n * sizeof *id);
-            rc = check_ids(w, path, id);
-            sph__free(&w->alloc, id);
-        }
-    }
+    if (rc == SPH_OK) /* the ids follow x[dim][n] and v[dim][n] */
+        rc = check_ids(w, path, r.p + 2 * (size_t)f.dim * (size_t)f.n *
+                                          sizeof(sph_real));
     if (rc == SPH_OK)
         rc = check_values(w, path, r.p, f.solver == SPH_SOLVER_IISPH);
     if (rc != SPH_OK) { /* the world is as it was */

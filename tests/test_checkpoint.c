@@ -127,20 +127,11 @@ static void test_restore_longer_run(void **state)
     sph_world_destroy(b);
 }
 
+/* path's bytes; the test fails when it cannot be read. */
 static unsigned char *read_all(const char *path, size_t *size)
 {
-    FILE *f = fopen(path, "rb");
-    unsigned char *buf;
-    long len;
-    assert_non_null(f);
-    fseek(f, 0, SEEK_END);
-    len = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    buf = (unsigned char *)malloc((size_t)len + 1);
+    unsigned char *buf = (unsigned char *)slurp(path, size);
     assert_non_null(buf);
-    assert_int_equal(fread(buf, 1, (size_t)len, f), (size_t)len);
-    fclose(f);
-    *size = (size_t)len;
     return buf;
 }
 

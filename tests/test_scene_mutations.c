@@ -201,18 +201,14 @@ static void check_world(sph_world *w, const char *text)
     }
 }
 
-static char *slurp(const char *path)
+/* A shipped scene's text; it fits MAX_TEXT with room to grow. */
+static char *read_scene(const char *path)
 {
-    FILE *f = fopen(path, "rb");
-    char *buf = (char *)malloc(MAX_TEXT);
     size_t n;
-    assert_non_null(f);
-    assert_non_null(buf);
-    n = fread(buf, 1, MAX_TEXT / 2, f);
-    fclose(f);
-    assert_true(n < MAX_TEXT / 2); /* the scene fits, with room to grow */
-    buf[n] = '\0';
-    return buf;
+    char *text = slurp(path, &n);
+    assert_non_null(text);
+    assert_true(n < MAX_TEXT / 2);
+    return text;
 }
 
 /* Builds a world from text with at most one override and checks it. */
@@ -242,7 +238,7 @@ static int check_scene(const char *text, const char *override)
 /* Mutants of one shipped scene; returns how many built a world. */
 static int run_mutants(const char *path, uint64_t seed)
 {
-    char *text = slurp(path), *mutant = (char *)malloc(MAX_TEXT);
+    char *text = read_scene(path), *mutant = (char *)malloc(MAX_TEXT);
     int m, built = 0;
     assert_non_null(mutant);
     for (m = 0; m < MUTANTS_PER_SCENE; m++) {
@@ -289,7 +285,7 @@ static void test_every_key_extreme(void **state)
     int built = 0, total = 0;
     (void)state;
     for (b = 0; b < 2; b++) {
-        char *text = slurp(bases[b]);
+        char *text = read_scene(bases[b]);
         sph_key_info k;
         int32_t i;
         for (i = 0; sph_scene_key(i, &k) == SPH_OK; i++)

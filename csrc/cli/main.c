@@ -292,6 +292,17 @@ static int outputs_at_end(run *r)
     return stats_csv_close(&r->csv) && ok;
 }
 
+/* Why an output could not be written: the checkpoint's message from the
+** library, or the frames' and stats' errno. */
+static void report_write_error(const run *r, const char *dir)
+{
+    if (r->checkpoint_failed)
+        fprintf(stderr, "sph: %s\n", sph_world_errmsg(r->w));
+    else
+        fprintf(stderr, "sph: cannot write to %s: %s\n", dir,
+                strerror(errno));
+}
+
 /* first_step and t0: where this run began (a restart's checkpoint). */
 static void summary(run *r, const char *out_dir, double wall, int threads,
                     int64_t first_step, double t0)
@@ -393,11 +404,7 @@ int main(int argc, char **argv)
             (write_boundary != 0 &&
              !vtk_write_boundary(&r.vtk, r.w, wall == 2)) ||
             !write_row(&r) || !write_frame(&r)) {
-            if (r.checkpoint_failed)
-                fprintf(stderr, "sph: %s\n", sph_world_errmsg(r.w));
-            else
-                fprintf(stderr, "sph: cannot write to %s: %s\n", dir,
-                        strerror(errno));
+            report_write_error(&r, dir);
             if (r.csv.f)
                 stats_csv_close(&r.csv);
             vtk_series_free(&r.vtk);
@@ -445,11 +452,7 @@ int main(int argc, char **argv)
     if (io_ok && !outputs_at_end(&r))
         io_ok = 0;
     if (!io_ok) {
-        if (r.checkpoint_failed)
-            fprintf(stderr, "sph: %s\n", sph_world_errmsg(r.w));
-        else
-            fprintf(stderr, "sph: cannot write to %s: %s\n", dir,
-                    strerror(errno));
+        report_write_error(&r, dir);
         code = EXIT_FAILURE_OTHER;
     } else if (code == EXIT_UNSTABLE) {
         fprintf(stderr, "sph: %s\n", sph_world_errmsg(r.w));
