@@ -196,6 +196,20 @@ static void fill_boundary(const sph_scene *s, sink *k)
         fill_box(s, &s->obstacles[i], NULL, 1, k);
 }
 
+void sph__geometry_body_starts(const sph_scene *s, int64_t *start)
+{
+    sink k = {NULL, NULL, NULL, 0, 0};
+    int32_t i;
+    k.dim = s->dimension;
+    start[0] = 0;
+    fill_walls(s, &k);
+    start[1] = k.n;
+    for (i = 0; i < s->obstacle_count; i++) {
+        fill_box(s, &s->obstacles[i], NULL, 1, &k);
+        start[i + 2] = k.n;
+    }
+}
+
 void sph__geometry_bound(const sph_scene *s, double *n_fluid,
                          double *n_boundary)
 {

@@ -15,6 +15,12 @@ SPH_INTERNAL void sph__geometry_bound(const sph_scene *s, double *n_fluid,
 /* Exact counts (call only when the bounds are reasonable). */
 SPH_INTERNAL void sph__geometry_count(const sph_scene *s, int64_t *n_fluid,
                                       int64_t *n_boundary);
+/* The bodies the boundary particles make, in the order sph__geometry_fill
+** writes them: body 0 the container's walls, body k the scene's k-th
+** obstacle; body k holds particles [start[k], start[k + 1]), start having
+** obstacle_count + 2 entries. */
+SPH_INTERNAL void sph__geometry_body_starts(const sph_scene *s,
+                                            int64_t *start);
 /* Where boundary particles go: positions and the face of the wall each
 ** belongs to, the plane n.x = c with the unit normal n pointing into the
 ** fluid, and the particle's depth c - n.x_b behind it (for no-slip walls

@@ -10,6 +10,28 @@
 
 enum { BOUNDARY_VOLUME, BOUNDARY_REST, BOUNDARY_PRESSURE };
 
+/* One fluid-boundary pair's factor f in the force pass, the acceleration of
+** fluid particle i being (alpha/h) f x_ib (wcsph_dim.h), and minus its
+** share in the force on the boundary (sph__body_force). Pressure: pb =
+** -rho0 (2 or 1) p_i/rho_i^2 (minus rho0 p_b/rho_b^2 for dynamic walls)
+** with the boundary mass rho0 V_b; viscosity (2.8) with the no-slip wall
+** velocity of Morris et al. (1997, eq. 31-32), visc_dv = 2(d+2) nu_b
+** v_i.x_ib, v_ib = beta v_i, beta = 1 + d_b/D with D = max(d_i, d_b),
+** d_i and d_b the distances to the wall face, which caps beta at 2 (the
+** mirror velocity v_b = -v_i), also for a particle behind the face. One
+** division gives 1/r, 1/(r^2 + 0.01h^2) and 1/D; r2e = r^2 + 0.01h^2,
+** ds = dW/dq (kernel.h). */
+static SPH_ALWAYS_INLINE sph_real sph_wall_pair(sph_real ds, sph_real r,
+                                                 sph_real r2e, sph_real di,
+                                                 sph_real bd, sph_real bvol,
+                                                 sph_real pb, sph_real visc_dv)
+{
+    sph_real f;
+    di = di > bd ? di : bd;
+    f = ds / (r * r2e * di);
+    return f * (bvol * (pb * r2e * di + visc_dv * (di + bd)));
+}
+
 #define DIM 2
 #include "wcsph_dim.h"
 #undef DIM
@@ -55,4 +77,13 @@ void sph__forces(sph_world *w)
         forces_2d(w);
     else
         forces_3d(w);
+}
+
+void sph__body_force(const sph_world *w, int64_t lo, int64_t hi,
+                     double force[3], double torque[3])
+{
+    if (w->p.dim == 2)
+        body_force_2d(w, lo, hi, force, torque);
+    else
+        body_force_3d(w, lo, hi, force, torque);
 }

@@ -25,5 +25,11 @@ SPH_INTERNAL void sph__boundary_pressure(sph_world *w);
 /* Pressure (2.7, 3.3), viscosity (2.8) and gravity accelerations into w->a;
 ** writes the wall-force and |a|^2 partials of each block. */
 SPH_INTERNAL void sph__forces(sph_world *w);
+/* The force [N] of the fluid on the boundary particles created in
+** [lo, hi) in the current state, and its torque about the origin [N m]:
+** minus their pairs' terms of the force pass (for iisph with its last
+** solve's pressures). */
+SPH_INTERNAL void sph__body_force(const sph_world *w, int64_t lo, int64_t hi,
+                                  double force[3], double torque[3]);
 
 #endif /* SPH_WCSPH_H */

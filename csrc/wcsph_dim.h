@@ -367,14 +367,9 @@ static SPH_ALWAYS_INLINE void NAME(force_body)(sph_world *w, int32_t blk,
                     dv = vx * dx + vy * dy;
                     di = n0[j] * px + n1[j] * py - bc[j];
 #endif
-                    /* beta = 1 + d_b/D with D = max(d_i, d_b) caps it at
-                       2, also for a particle behind the face; one
-                       division gives 1/r, 1/(r^2 + 0.01h^2) and 1/D */
-                    di = di > bd[j] ? di : bd[j];
-                    f = ds / (r * (r2 + eps) * di);
-                    f *= bvol[j] * ((dynamic ? pb - bpt[j] : pb) *
-                                        (r2 + eps) * di +
-                                    visc_b * dv * (di + bd[j]));
+                    f = sph_wall_pair(ds, r, r2 + eps, di, bd[j], bvol[j],
+                                      dynamic ? pb - bpt[j] : pb,
+                                      visc_b * dv);
                     gx += f * dx;
                     gy += f * dy;
 #if DIM == 3
@@ -401,6 +396,94 @@ static SPH_ALWAYS_INLINE void NAME(force_body)(sph_world *w, int32_t blk,
         part[RED_WALL_X] = p->mass * wall[0];
         part[RED_WALL_Y] = p->mass * wall[1];
         part[RED_WALL_Z] = p->mass * wall[2];
+    }
+}
+
+/* The force of the fluid on the boundary particles created in [lo, hi)
+** (one body), in the current state: minus the sum of each of their pairs'
+** share in the force pass above, m (alpha/h) sph_wall_pair x_ib, now
+** gathered per boundary particle over its fluid neighbours. The fluid's
+** factor p_i/rho_i^2 is w->pterm's (the state equation's), or with iisph
+** press_i/rho_i^2 from the last solve's pressures, as that solver's
+** pressure pass applies them (its force pass, with no state equation,
+** gives the viscous part). The torque about the origin sums x_b x f_b
+** over the body's particles b, f_b the force on b; each pair's force lies
+** along x_ib, so x_i x f gives the same. Serial in slot order, so the
+** sums do not depend on the thread count. */
+static void NAME(body_force)(const sph_world *w, int64_t lo, int64_t hi,
+                             double force[3], double torque[3])
+{
+    const sph_params *p = &w->p;
+    const sph_grid *g = &w->grid;
+    const sph_real *const *x = (const sph_real *const *)w->x;
+    const sph_real *const *v = (const sph_real *const *)w->v;
+    const sph_real *const *bx = (const sph_real *const *)w->bx;
+    const sph_real inv_h = (sph_real)(1.0 / p->h);
+    const sph_real wall_rho0 = (sph_real)(p->wall_pressure * p->rho0);
+    const sph_real visc_b =
+        (sph_real)(2.0 * (DIM + 2) * p->nu_b * p->visc_scale);
+    const sph_real eps = (sph_real)(0.01 * p->h * p->h);
+    const sph_real four_h2 = (sph_real)(4.0 * p->h * p->h);
+    const int iisph = p->solver == SPH_SOLVER_IISPH;
+    sph_segment fs[SPH_MAX_SEGMENTS];
+    int32_t nfs = 0, cell = -1, b, s, i, a;
+    double sum[3] = {0, 0, 0}, mom[3] = {0, 0, 0}, scale;
+    for (b = 0; b < w->nb; b++) {
+        const sph_real bd = w->bdepth[b];
+        const sph_real bpt = p->dynamic_wall ? w->bpterm[b] : 0;
+        sph_real nrm[3] = {0, 0, 0};
+        sph_real fb[3] = {0, 0, 0};
+        int32_t c;
+        if (w->bid[b] < lo || w->bid[b] >= hi)
+            continue;
+        c = sph__grid_cell(g, bx, b);
+        if (c != cell) {
+            cell = c;
+            nfs = sph__grid_segments(g, w->cell_start, c, fs);
+        }
+        for (a = 0; a < DIM; a++)
+            nrm[a] = w->bn[a][b];
+        for (s = 0; s < nfs; s++) {
+            sph_real pb[3] = {0, 0, 0};
+            for (a = 0; a < DIM; a++)
+                pb[a] = bx[a][b] - fs[s].shift[a];
+            for (i = fs[s].begin; i < fs[s].end; i++) {
+                /* d = x_i - x_b, the fluid's image beside b; the fluid's
+                   distance to b's face n.(x_b + d) - c_b = n.d - depth */
+                sph_real d[3] = {0, 0, 0}, r2 = 0, r, dv = 0, di = -bd;
+                sph_real pti, f;
+                for (a = 0; a < DIM; a++) {
+                    d[a] = x[a][i] - pb[a];
+                    r2 += d[a] * d[a];
+                    dv += v[a][i] * d[a];
+                    di += nrm[a] * d[a];
+                }
+                if (!(r2 > 0 && r2 < four_h2))
+                    continue; /* beyond the support, or coincident */
+                r = SPH_SQRT(r2);
+                pti = iisph ? (sph_real)((double)w->press[i] /
+                                         ((double)w->rho[i] *
+                                          (double)w->rho[i]))
+                            : w->pterm[i];
+                f = sph_wall_pair(sph_pair_dshape(r * inv_h), r, r2 + eps, di,
+                                  bd, w->bvol[b], -wall_rho0 * pti - bpt,
+                                  visc_b * dv);
+                for (a = 0; a < DIM; a++)
+                    fb[a] += f * d[a];
+            }
+        }
+        for (a = 0; a < DIM; a++)
+            sum[a] += (double)fb[a];
+#if DIM == 3
+        mom[0] += (double)bx[1][b] * fb[2] - (double)bx[2][b] * fb[1];
+        mom[1] += (double)bx[2][b] * fb[0] - (double)bx[0][b] * fb[2];
+#endif
+        mom[2] += (double)bx[0][b] * fb[1] - (double)bx[1][b] * fb[0];
+    }
+    scale = p->mass * (p->alpha / p->h);
+    for (a = 0; a < 3; a++) { /* 0 - x: no -0 where nothing pushes */
+        force[a] = 0.0 - scale * sum[a];
+        torque[a] = 0.0 - scale * mom[a];
     }
 }
 

@@ -303,11 +303,14 @@ static int allocate(sph_world *w, int64_t nf, int64_t nb)
     w->cell_start = alloc_ints(w, cells);
     w->bcell_start = alloc_ints(w, cells);
     w->bid = alloc_ints(w, nb);
+    w->nbodies = w->scene.obstacle_count + 1;
+    w->body_start = (int64_t *)sph__calloc(
+        &w->alloc, (size_t)w->nbodies + 1, sizeof(int64_t));
     w->partial = (double *)sph__calloc(
         &w->alloc, (size_t)(w->nblocks > 0 ? w->nblocks : 1) * RED_COUNT,
         sizeof(double));
     return w->id && w->id_next && w->key && w->order && w->cell_start &&
-           w->bcell_start && w->bid && w->partial;
+           w->bcell_start && w->bid && w->body_start && w->partial;
 }
 
 /* Gathers array a into the order of w->order through the scratch array,
@@ -422,6 +425,7 @@ static int32_t build(sph_world *w, const sph_world_def *def)
         b.c = w->bc;
         b.depth = w->bdepth;
         sph__geometry_fill(&w->scene, w->x, w->v, &b);
+        sph__geometry_body_starts(&w->scene, w->body_start);
     }
     for (i = 0; i < nf; i++)
         w->id[i] = (int32_t)i;
@@ -531,6 +535,7 @@ void sph_world_destroy(sph_world *w)
     sph__free(&alloc, w->brest);
     sph__free(&alloc, w->brho);
     sph__free(&alloc, w->bid);
+    sph__free(&alloc, w->body_start);
     sph__free(&alloc, w->partial);
     sph__scene_free(&w->scene, &alloc);
     sph__free(&alloc, w);

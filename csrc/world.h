@@ -96,6 +96,8 @@ struct sph_world {
     sph_real *brho;        /* dynamic: rho_b, the walls' and the fluid's */
     int32_t *bid;
     int32_t *bcell_start;
+    int32_t nbodies;       /* the container's walls and each obstacle */
+    int64_t *body_start;   /* nbodies + 1: body k's creation indices */
 
     /* iisph only (NULL for wcsph), in the fluid's slot order */
     sph_real *press;       /* pressure, kept for the next step's start */

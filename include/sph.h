@@ -50,9 +50,9 @@ extern "C" {
 #endif
 
 #define SPH_VERSION_MAJOR 1
-#define SPH_VERSION_MINOR 3
+#define SPH_VERSION_MINOR 4
 #define SPH_VERSION_PATCH 0
-#define SPH_VERSION_STRING "1.3.0"
+#define SPH_VERSION_STRING "1.4.0"
 /* MAJOR * 10000 + MINOR * 100 + PATCH; compare with sph_version(). */
 #define SPH_VERSION_NUMBER \
     (SPH_VERSION_MAJOR * 10000 + SPH_VERSION_MINOR * 100 + SPH_VERSION_PATCH)
@@ -240,6 +240,27 @@ typedef struct sph_stats {
 ** *out; size = sizeof(sph_stats) of the caller, so older callers work. */
 SPH_API int32_t sph_world_stats(const sph_world *w, sph_stats *out,
                                 size_t size);
+
+/*
+** Bodies: the solids the fluid pushes on. Body 0 is the container's walls,
+** body k (1 <= k < sph_world_body_count) the scene's k-th [obstacle]
+** section, in file order. 0 for an unusable world.
+*/
+SPH_API int32_t sph_world_body_count(const sph_world *w);
+/*
+** The force [N; N per metre of depth in 2-D] the fluid exerts on a body in
+** the current state (the state of sph_world_time): pressure and wall
+** friction, minus the body's share of the boundary forces the next step
+** applies to the fluid; force[2] = 0 in 2-D. torque (NULL: not wanted)
+** gets its moment about the origin [N m; N m/m in 2-D, only torque[2]],
+** so about a point q it is torque - q x force. With wcsph the forces of
+** all bodies add up to minus the next step's stats.wall_force (to
+** rounding). With iisph the pressure part uses the last solve's
+** pressures, which the next solve starts from. SPH_ERROR_ARGUMENT for a
+** body out of range.
+*/
+SPH_API int32_t sph_world_body_force(sph_world *w, int32_t body,
+                                     double force[3], double torque[3]);
 
 /* Wall-clock time spent per phase since creation (not simulated data: it
 ** differs from run to run). */

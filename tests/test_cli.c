@@ -371,6 +371,54 @@ static const char *last_line(char *text)
     return text + n;
 }
 
+/* With obstacles, stats.csv ends with the force on each of them, the
+** library's sph_world_body_force in the state of the row's step (here
+** after the block has landed on the upper slab, 0.16 s in). */
+static void test_cli_obstacle_forces(void **state)
+{
+    char args[600], *csv, *row;
+    const char *sets[] = {"output.frame_interval=0"};
+    sph_world_def def = sph_default_world_def();
+    sph_world *w = NULL;
+    double f1[3], f2[3], c[6];
+    int n;
+    (void)state;
+    snprintf(args, sizeof args,
+             "scenes/slabs_2d.ini --steps 1000 --quiet --set "
+             "output.frame_interval=0 --out %s/forces", g_tmp);
+    assert_int_equal(run(args), 0);
+    csv = slurp_out("forces/stats.csv", NULL);
+    assert_non_null(csv);
+    assert_non_null(strstr(csv, ",solver_error,obstacle_1_force_x,"
+                                "obstacle_1_force_y,obstacle_1_force_z,"
+                                "obstacle_2_force_x,obstacle_2_force_y,"
+                                "obstacle_2_force_z\n"));
+    row = csv + (last_line(csv) - csv);
+    for (n = 0; n < 6; n++) { /* the row's last six numbers */
+        char *comma = strrchr(row, ',');
+        assert_non_null(comma);
+        c[5 - n] = strtod(comma + 1, NULL);
+        *comma = '\0';
+    }
+    def.scene_path = "scenes/slabs_2d.ini";
+    def.overrides = sets;
+    def.override_count = 1;
+    assert_int_equal(sph_world_create(&def, &w), SPH_OK);
+    for (n = 0; n < 1000; n++)
+        assert_int_equal(sph_world_step(w), SPH_OK);
+    sph_world_body_force(w, 1, f1, NULL);
+    sph_world_body_force(w, 2, f2, NULL);
+    print_message("upper slab %.6g %.6g N/m, lower %.6g %.6g\n", c[0], c[1],
+                  c[3], c[4]);
+    assert_true(c[1] < -1.0); /* pushed down by the landed block */
+    for (n = 0; n < 3; n++) {
+        assert_near(c[n], f1[n], 1e-11 * fabs(f1[n]) + 1e-300);
+        assert_near(c[3 + n], f2[n], 1e-11 * fabs(f2[n]) + 1e-300);
+    }
+    sph_world_destroy(w);
+    free(csv);
+}
+
 /* A run checkpointed at step 20 and restarted for 20 more ends where a
 ** 40-step run does, byte for byte (its last stats row and frame); the
 ** restarted run's rows and frames begin at the checkpoint, at the frame
@@ -468,6 +516,7 @@ int main(void)
         cmocka_unit_test(test_cli_keys_documented),
         cmocka_unit_test(test_cli_bad_arguments),
         cmocka_unit_test(test_cli_run_outputs),
+        cmocka_unit_test(test_cli_obstacle_forces),
         cmocka_unit_test(test_cli_reused_out_dir),
         cmocka_unit_test(test_cli_boundary_frames),
         cmocka_unit_test(test_cli_thread_identity),

@@ -20,11 +20,11 @@ import threading
 
 import numpy as np
 
-#: The ABI this binding was written for: major version 1, at least 1.3.0
+#: The ABI this binding was written for: major version 1, at least 1.4.0
 #: (sph_world_read_f32; the solver figures at the end of sph_stats;
-#: sph_world_save and sph_world_restore).
+#: sph_world_save and sph_world_restore; sph_world_body_force).
 ABI_MAJOR = 1
-ABI_MIN = 10300
+ABI_MIN = 10400
 
 FLUID, BOUNDARY = 0, 1
 FIELDS = {"position": 0, "velocity": 1, "density": 2, "pressure": 3,
@@ -165,6 +165,10 @@ def _declare(lib):
         "sph_scene_key": (c.c_int32, [c.c_int32, c.POINTER(KeyInfo)]),
         "sph_world_save": (c.c_int32, [W, c.c_char_p]),
         "sph_world_restore": (c.c_int32, [W, c.c_char_p]),
+        "sph_world_body_count": (c.c_int32, [W]),
+        "sph_world_body_force": (c.c_int32, [W, c.c_int32,
+                                             c.POINTER(c.c_double),
+                                             c.POINTER(c.c_double)]),
     }
     for name, (res, args) in sigs.items():
         f = getattr(lib, name)
@@ -382,6 +386,27 @@ class World:
 
     def volumes(self, kind: int = FLUID) -> np.ndarray:
         return self.read("volume", kind)
+
+    @property
+    def body_count(self) -> int:
+        """Solid bodies: 0 the container's walls, 1.. the scene's
+        [obstacle] sections in file order."""
+        return self._lib.sph_world_body_count(self._handle())
+
+    def body_wrench(self, body: int) -> tuple[np.ndarray, np.ndarray]:
+        """The force [N; N/m in 2-D] the fluid exerts on a body in the
+        current state and its torque about the origin [N m; N m/m in 2-D,
+        z only], each of shape (3,)."""
+        f = (ctypes.c_double * 3)()
+        t = (ctypes.c_double * 3)()
+        self._check(self._lib.sph_world_body_force(self._handle(), body, f,
+                                                   t))
+        return (np.array(f[:], dtype=np.float64),
+                np.array(t[:], dtype=np.float64))
+
+    def body_force(self, body: int) -> np.ndarray:
+        """The force of body_wrench, shape (3,) (z = 0 in 2-D)."""
+        return self.body_wrench(body)[0]
 
     def stats(self) -> Stats:
         s = Stats()

@@ -177,3 +177,35 @@ def test_scene_keys():
     names = {f"{k['section']}.{k['key']}" for k in keys}
     assert {"simulation.dimension", "fluid.stiffness",
             "fluid.viscosity"} <= names
+
+
+def test_body_forces_match_cli_columns(cli, tmp_path):
+    """body_force(k) is the CLI's obstacle_k_force columns: the slabs of
+    scenes/slabs_2d.ini once the block has landed on the upper one."""
+    slabs = cli.parent / "scenes" / "slabs_2d.ini"
+    out = tmp_path / "slabs"
+    subprocess.run([str(cli), str(slabs), "--steps", "1000", "--quiet",
+                    "--set", "output.frame_interval=0", "--out", str(out)],
+                   check=True)
+    head, *rows = (out / "stats.csv").read_text().splitlines()
+    cols = head.split(",")
+    last = dict(zip(cols, map(float, rows[-1].split(","))))
+    with World(slabs) as w:
+        assert w.body_count == 3  # the container and two slabs
+        w.step(1000)
+        for k in (1, 2):
+            f = w.body_force(k)
+            assert f.shape == (3,) and f[2] == 0
+            np.testing.assert_allclose(
+                f, [last[f"obstacle_{k}_force_{a}"] for a in "xyz"],
+                rtol=1e-11, atol=1e-300)
+        assert w.body_force(1)[1] < -1.0  # the block presses it down
+        # torque about the origin, z only in 2-D; about the slab's centre
+        # q it is t - q x f, whose lever arm is at most the slab's half
+        # length 0.15 m plus the kernel's reach 0.02 m
+        f, t = w.body_wrench(1)
+        assert t[0] == 0 and t[1] == 0 and t[2] != 0
+        q = np.array([0.2, 0.41, 0.0])
+        assert abs(t[2] - np.cross(q, f)[2]) <= 0.17 * np.linalg.norm(f)
+        with pytest.raises(SphError, match="body 3 is not one of"):
+            w.body_force(3)

@@ -400,7 +400,7 @@ int main(int argc, char **argv)
            whose boundary particles change with the fluid */
         sph_world_get_number(r.w, "fluid.boundary_pressure", &wall);
         if (!make_dirs(dir) || !vtk_series_init(&r.vtk, dir) ||
-            !stats_csv_open(&r.csv, dir) ||
+            !stats_csv_open(&r.csv, dir, r.w) ||
             (write_boundary != 0 &&
              !vtk_write_boundary(&r.vtk, r.w, wall == 2)) ||
             !write_row(&r) || !write_frame(&r)) {

@@ -5,9 +5,11 @@
 
 #include <string.h>
 
-int stats_csv_open(stats_csv *c, const char *dir)
+int stats_csv_open(stats_csv *c, const char *dir, const sph_world *w)
 {
+    int32_t k;
     memset(c, 0, sizeof *c);
+    c->obstacles = sph_world_body_count(w) - 1;
     snprintf(c->path, sizeof c->path, "%s/stats.csv", dir);
     snprintf(c->part, sizeof c->part, "%s.part", c->path);
     c->f = fopen(c->part, "w");
@@ -18,25 +20,37 @@ int stats_csv_open(stats_csv *c, const char *dir)
                   "kinetic_energy,potential_energy,max_speed,"
                   "max_acceleration,total_mass,momentum_x,momentum_y,"
                   "momentum_z,wall_force_x,wall_force_y,wall_force_z,"
-                  "solver_iterations,solver_error\n");
+                  "solver_iterations,solver_error");
+    for (k = 1; k <= c->obstacles; k++)
+        fprintf(c->f, ",obstacle_%d_force_x,obstacle_%d_force_y,"
+                      "obstacle_%d_force_z", k, k, k);
+    fputc('\n', c->f);
     return !ferror(c->f);
 }
 
 int stats_csv_row(stats_csv *c, sph_world *w)
 {
     sph_stats s;
+    int32_t k;
     if (sph_world_stats(w, &s, sizeof s) != SPH_OK)
         return 0;
     fprintf(c->f,
             "%lld,%.12g,%.12g,%lld,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,"
             "%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,"
-            "%lld,%.12g\n",
+            "%lld,%.12g",
             (long long)s.step, s.time, s.dt, (long long)s.n_fluid,
             s.avg_density, s.max_density, s.min_density, s.avg_density_error,
             s.max_density_error, s.kinetic_energy, s.potential_energy,
             s.max_speed, s.max_acceleration, s.total_mass, s.momentum[0],
             s.momentum[1], s.momentum[2], s.wall_force[0], s.wall_force[1],
             s.wall_force[2], (long long)s.solver_iterations, s.solver_error);
+    for (k = 1; k <= c->obstacles; k++) {
+        double f[3];
+        if (sph_world_body_force(w, k, f, NULL) != SPH_OK)
+            return 0;
+        fprintf(c->f, ",%.12g,%.12g,%.12g", f[0], f[1], f[2]);
+    }
+    fputc('\n', c->f);
     return !ferror(c->f);
 }
 
