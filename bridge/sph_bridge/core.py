@@ -24,6 +24,7 @@ import numpy as np
 
 from .binding import BOUNDARY, SphError, World
 from .pointcloud import CloudPacker, MessageFamily, make_cloud, point_fields
+from .wrench import make_wrench
 
 RELIABILITIES = ("reliable", "best_effort")
 
@@ -35,6 +36,8 @@ class BridgeParams:
     # relative: /sph/particles, or /NS/sph/particles in namespace NS
     topic: str = "sph/particles"
     boundary_topic: str = "sph/boundary"
+    # the obstacles' WrenchStamped, K = 1, 2, ... (wrench.py)
+    wrench_topic: str = "sph/obstacle_{k}/wrench"
     frame_id: str = "sph"
     publish_rate: float = 30.0        # Hz
     steps_per_publish: int = 10       # steps a tick when realtime_factor = 0
@@ -102,7 +105,9 @@ def _wall_ns() -> int:
 
 class BridgeCore:
     """Owns the world; publish_cloud(msg) and publish_boundary(msg) are the
-    node's publishers; clock() gives the stamp in ns (the node's clock).
+    node's publishers, and publish_wrench(k, msg), if given, obstacle k's
+    (1 .. obstacles) with each cloud, of the same state and stamp;
+    clock() gives the stamp in ns (the node's clock).
     With publish_clock the stamps are the simulation's time instead, and
     each tick first hands that time in ns to publish_time (the node's
     /clock), so nodes on use_sim_time see the cloud's stamp as now."""
@@ -115,19 +120,21 @@ class BridgeCore:
     def __init__(self, params: BridgeParams, family: MessageFamily,
                  publish_cloud: Callable, publish_boundary: Callable,
                  clock: Callable[[], int] = _wall_ns, overrides=(),
-                 publish_time: Callable[[int], None] | None = None):
+                 publish_time: Callable[[int], None] | None = None,
+                 publish_wrench: Callable[[int, object], None] | None = None):
         params.validate()
         self.params = params
         self.family = family
         self.publish_cloud = publish_cloud
         self.publish_boundary = publish_boundary
+        self.publish_wrench = publish_wrench
         self.clock = clock
         self.publish_time = publish_time
         self.overrides = list(overrides)
         self._fields = point_fields(family)
         self._lock = threading.Lock()       # guards the world
         self._latest_lock = threading.Lock()
-        self._latest = None                 # (sim time, step, packed bytes)
+        self._latest = None  # (sim time, step, fluid, walls, wrenches)
         self._packer = CloudPacker()
         self._worker = None
         self._stop = threading.Event()
@@ -169,9 +176,17 @@ class BridgeCore:
         data = self.family.own(self._packer.from_world(self.world))
         walls = self.family.own(self._packer.from_world(
             self.world, BOUNDARY)) if self.boundary_live else None
+        wrenches = [self.world.body_wrench(k)
+                    for k in range(1, self.obstacles + 1)] \
+            if self.publish_wrench is not None else []
         with self._latest_lock:
             self._latest = (self.world.time, self.world.step_count, data,
-                            walls)
+                            walls, wrenches)
+
+    @property
+    def obstacles(self) -> int:
+        """The scene's obstacles (bodies 1 .. obstacles of the world)."""
+        return self.world.body_count - 1
 
     def _advance(self, budget_s: float) -> None:
         """Steps per the parameters, for at most budget_s of wall time."""
@@ -232,6 +247,9 @@ class BridgeCore:
             self.publish_cloud(make_cloud(self.family, latest[2], stamp,
                                           self.params.frame_id, self._fields))
             self.published += 1
+            for k, (force, torque) in enumerate(latest[4], 1):
+                self.publish_wrench(k, make_wrench(
+                    self.family, force, torque, stamp, self.params.frame_id))
             if latest[3] is not None and latest[1] != self._boundary_step:
                 # dynamic walls: this state's boundary, with the same stamp
                 self.publish_boundary(make_cloud(

@@ -15,7 +15,9 @@ may be changed while it runs (ros2 param set); the others are read-only. The bou
 published on /sph/boundary with transient-local durability, so late
 subscribers get it: once per world, or with dynamic walls
 (fluid.boundary_pressure = dynamic) with each new state, stamped as its
-fluid cloud. Services: ~/reset (std_srvs/Trigger: back to the start
+fluid cloud. A scene's obstacles get the fluid's force and torque on them
+with each cloud (geometry_msgs/WrenchStamped on sph/obstacle_K/wrench,
+K = 1, 2, ..., about the frame's origin; the cloud's QoS). Services: ~/reset (std_srvs/Trigger: back to the start
 state), ~/pause (std_srvs/SetBool) and ~/save (std_srvs/Trigger: the
 state to the checkpoint file).
 
@@ -58,6 +60,7 @@ def _make_node():
                            ReliabilityPolicy)
     from builtin_interfaces.msg import Time
     from rosgraph_msgs.msg import Clock
+    from geometry_msgs.msg import WrenchStamped
     from sensor_msgs.msg import PointCloud2
     from std_srvs.srv import SetBool, Trigger
 
@@ -68,7 +71,7 @@ def _make_node():
             # BridgeParams.from_values converts it or names the key
             d = BridgeParams()
             names = [f.name for f in dataclasses.fields(d)
-                     if f.name != "boundary_topic"]
+                     if f.name not in ("boundary_topic", "wrench_topic")]
             for name in names:
                 self.declare_parameter(name, getattr(d, name),
                                        ParameterDescriptor(
@@ -97,11 +100,17 @@ def _make_node():
                     Clock, "/clock", QoSProfile(
                         history=HistoryPolicy.KEEP_LAST, depth=1,
                         reliability=ReliabilityPolicy.RELIABLE))
+            self.wrench_pubs = []  # filled once the world is made
             self.core = BridgeCore(
                 params, rclpy_family(), self.cloud_pub.publish,
                 self.boundary_pub.publish,
                 clock=lambda: self.get_clock().now().nanoseconds,
-                publish_time=self._publish_time)
+                publish_time=self._publish_time,
+                publish_wrench=self._publish_wrench)
+            self.wrench_pubs = [
+                self.create_publisher(WrenchStamped,
+                                      params.wrench_topic.format(k=k), qos)
+                for k in range(1, self.core.obstacles + 1)]
             self.create_service(Trigger, "~/reset", self._reset)
             self.create_service(SetBool, "~/pause", self._pause)
             self.create_service(Trigger, "~/save", self._save)
@@ -130,6 +139,9 @@ def _make_node():
                 return SetParametersResult(successful=False, reason=str(e))
             self.timer.timer_period_ns = round(1e9 * self.core.period)
             return SetParametersResult(successful=True)
+
+        def _publish_wrench(self, k, msg):
+            self.wrench_pubs[k - 1].publish(msg)
 
         def _publish_time(self, ns):
             self.clock_pub.publish(Clock(clock=Time(

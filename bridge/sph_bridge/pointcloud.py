@@ -43,6 +43,10 @@ class MessageFamily:
     Time: Any
     data: Callable[[Any], Any]
     own: Callable[[np.ndarray], Any]
+    # geometry_msgs, for the forces on obstacles (wrench.py)
+    WrenchStamped: Any = None
+    Wrench: Any = None
+    Vector3: Any = None
 
 
 def rosbags_family(typestore=None) -> MessageFamily:
@@ -55,7 +59,10 @@ def rosbags_family(typestore=None) -> MessageFamily:
                          t["sensor_msgs/msg/PointField"],
                          t["std_msgs/msg/Header"],
                          t["builtin_interfaces/msg/Time"],
-                         lambda u8: u8, lambda u8: u8.copy())
+                         lambda u8: u8, lambda u8: u8.copy(),
+                         t["geometry_msgs/msg/WrenchStamped"],
+                         t["geometry_msgs/msg/Wrench"],
+                         t["geometry_msgs/msg/Vector3"])
 
 
 def rclpy_family() -> MessageFamily:
@@ -67,6 +74,7 @@ def rclpy_family() -> MessageFamily:
     snapshot as a message takes 10.9 ms this way and 38.6 ms through the
     constructor (make bench-bridge, tests/bench/12-bridge-rclpy.csv)."""
     from builtin_interfaces.msg import Time
+    from geometry_msgs.msg import Vector3, Wrench, WrenchStamped
     from sensor_msgs.msg import PointCloud2, PointField
     from std_msgs.msg import Header
 
@@ -82,12 +90,20 @@ def rclpy_family() -> MessageFamily:
         msg = PointCloud2(check_fields=True, **fields)
         msg.data = data  # checked and kept, not copied
         return msg
-    return MessageFamily(cloud, PointField, Header, Time, data, own)
+    return MessageFamily(cloud, PointField, Header, Time, data, own,
+                         WrenchStamped, Wrench, Vector3)
 
 
 def point_fields(family: MessageFamily) -> list:
     return [family.PointField(name=n, offset=4 * i, datatype=FLOAT32, count=1)
             for i, n in enumerate(FIELD_NAMES)]
+
+
+def make_header(family: MessageFamily, stamp_ns: int, frame_id: str):
+    """A std_msgs/Header of family: the stamp in ns, and the frame."""
+    stamp = family.Time(sec=int(stamp_ns // 1_000_000_000),
+                        nanosec=int(stamp_ns % 1_000_000_000))
+    return family.Header(stamp=stamp, frame_id=frame_id)
 
 
 def make_cloud(family: MessageFamily, data, stamp_ns: int,
@@ -96,10 +112,8 @@ def make_cloud(family: MessageFamily, data, stamp_ns: int,
     array of N * 24 bytes, as CloudPacker makes, or family.own's copy of
     one, which the message then holds as it is."""
     n = len(data) // POINT_STEP
-    stamp = family.Time(sec=int(stamp_ns // 1_000_000_000),
-                        nanosec=int(stamp_ns % 1_000_000_000))
     return family.PointCloud2(
-        header=family.Header(stamp=stamp, frame_id=frame_id),
+        header=make_header(family, stamp_ns, frame_id),
         height=1, width=n, fields=fields if fields is not None
         else point_fields(family),
         is_bigendian=False, point_step=POINT_STEP, row_step=POINT_STEP * n,

@@ -3,7 +3,10 @@ with sensor_msgs/PointCloud2 on /sph/particles (one message every --every
 steps) and the boundary on /sph/boundary, playable with
 `ros2 bag play BAG_DIR`. The boundary is recorded once, or with dynamic
 walls (fluid.boundary_pressure = dynamic, whose particles' density and
-pressure change) with each cloud, at the same timestamp.
+pressure change) with each cloud, at the same timestamp. A scene's
+obstacles get geometry_msgs/WrenchStamped on /sph/obstacle_K/wrench with
+each cloud (the fluid's force on obstacle K and its torque about the
+frame's origin, as the node publishes them).
 
     python -m sph_bridge.record SCENE.ini BAG_DIR [--steps N | --end-time T]
         [--every K] [--set section.key=value ...] [--frame-id sph]
@@ -25,8 +28,10 @@ import time
 
 from .binding import BOUNDARY, SphError, World
 from .pointcloud import CloudPacker, make_cloud, point_fields, rosbags_family
+from .wrench import make_wrench
 
 MSGTYPE = "sensor_msgs/msg/PointCloud2"
+WRENCH = "geometry_msgs/msg/WrenchStamped"
 
 
 def qos(transient_local: bool, reliable: bool = True):
@@ -46,7 +51,7 @@ class BagRecorder:
 
     def __init__(self, bag_dir, topic: str = "/sph/particles",
                  boundary_topic: str = "/sph/boundary", frame_id: str = "sph",
-                 start_ns: int | None = None):
+                 start_ns: int | None = None, obstacles: int = 0):
         from rosbags.rosbag2 import StoragePlugin, Writer
         from rosbags.typesys import Stores, get_typestore
         self.typestore = get_typestore(Stores.ROS2_JAZZY)
@@ -63,6 +68,10 @@ class BagRecorder:
         self.bconn = self.writer.add_connection(
             boundary_topic, MSGTYPE, typestore=self.typestore,
             offered_qos_profiles=[qos(True)])
+        self.wconns = [self.writer.add_connection(
+            f"/sph/obstacle_{k}/wrench", WRENCH, typestore=self.typestore,
+            offered_qos_profiles=[qos(False)])
+            for k in range(1, obstacles + 1)]
         self.packer = CloudPacker()
         self.count = 0
 
@@ -77,6 +86,12 @@ class BagRecorder:
         self.writer.write(self.bconn if kind == BOUNDARY else self.conn,
                           stamp, self.serialize(data, stamp))
         self.count += kind != BOUNDARY
+        for k, conn in enumerate(self.wconns if kind != BOUNDARY else [], 1):
+            force, torque = world.body_wrench(k)
+            msg = make_wrench(self.family, force, torque, stamp,
+                              self.frame_id)
+            self.writer.write(conn, stamp,
+                              self.typestore.serialize_cdr(msg, WRENCH))
 
     def close(self) -> None:
         self.writer.close()
@@ -106,7 +121,8 @@ def record(scene, bag_dir, steps=None, end_time=None, every: int = 1,
     t_end = end_time if end_time is not None else w.number("simulation.end_time")
     live = w.dynamic_walls
     try:
-        with BagRecorder(bag_dir, topic=topic, frame_id=frame_id) as bag:
+        with BagRecorder(bag_dir, topic=topic, frame_id=frame_id,
+                         obstacles=w.body_count - 1) as bag:
             def write(first=False):
                 if first or live:
                     bag.write_world(w, BOUNDARY)

@@ -43,3 +43,34 @@ def loopback_dds(tmp_path, monkeypatch):
         "</Discovery></Domain></CycloneDDS>")
     monkeypatch.setenv("CYCLONEDDS_URI", xml.as_uri())
     return os.environ.copy()
+
+
+#: A slab carrying a block of water that rests on it from the start: the
+#: water's weight presses on the slab within a few steps.
+SLAB_TANK = """[simulation]
+dimension = 2
+spacing = 0.01
+time_step = 2e-4
+adaptive = true
+end_time = 2.0
+[fluid]
+density = 1000
+stiffness = 1e5
+viscosity = 1e-3
+[container]
+min = 0 0
+max = 0.3 0.3
+[fluid_block]
+min = 0.1 0.07
+max = 0.2 0.15
+[obstacle]
+min = 0.05 0.05
+max = 0.25 0.07
+"""
+
+
+@pytest.fixture
+def slab_tank(tmp_path):
+    path = tmp_path / "slab_tank.ini"
+    path.write_text(SLAB_TANK)
+    return path

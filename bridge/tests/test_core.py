@@ -295,3 +295,36 @@ def test_error_keeps_last_state(hydro, tmp_path):
     ok, _ = core.reset()
     assert ok and core.error is None and core.world.step_count == 0
     core.stop()
+
+
+def test_obstacle_wrenches_with_each_cloud(slab_tank):
+    """With publish_wrench each tick sends the obstacle's WrenchStamped of
+    the cloud's state and stamp: World.body_wrench, force and torque
+    about the frame's origin; the water resting on the slab presses it
+    down. Without the callback nothing is computed."""
+    sink, wrenches = Sink(), []
+    stamp = iter(range(10**9, 10**12, 10**6))
+    core = BridgeCore(BridgeParams(scene_file=str(slab_tank), threads=1,
+                                   steps_per_publish=50, threaded="never",
+                                   publish_rate=1.0),
+                      rosbags_family(), sink.clouds.append,
+                      sink.boundaries.append, clock=lambda: next(stamp),
+                      publish_wrench=lambda k, m: wrenches.append((k, m)))
+    assert core.obstacles == 1
+    for _ in range(4):
+        core.tick()
+        k, msg = wrenches[-1]
+        cloud = sink.clouds[-1]
+        assert k == 1 and msg.header == cloud.header
+        f, t = core.world.body_wrench(1)
+        w = msg.wrench
+        assert [w.force.x, w.force.y, w.force.z] == list(f)
+        assert [w.torque.x, w.torque.y, w.torque.z] == list(t)
+    assert len(wrenches) == 4 == len(sink.clouds)
+    # 0.1 m x 0.08 m of water, 78.5 N/m, lands on the slab
+    assert -2 * 78.5 < wrenches[-1][1].wrench.force.y < -0.2 * 78.5
+    core.stop()
+    core, sink = make(slab_tank, steps_per_publish=5, threaded="never")
+    core.tick()
+    assert core._latest[4] == [] and len(sink.clouds) == 1
+    core.stop()

@@ -28,6 +28,7 @@ from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy,  # noqa: E402
                        QoSPolicyKind, QoSProfile, ReliabilityPolicy)
+from geometry_msgs.msg import WrenchStamped  # noqa: E402
 from sensor_msgs.msg import PointCloud2, PointField  # noqa: E402
 from std_srvs.srv import SetBool, Trigger  # noqa: E402
 
@@ -390,6 +391,29 @@ def test_dynamic_walls_boundary_follows(bridge, hydro, tmp_path):
     pts = np.frombuffer(bytes(walls[-1].data), dtype=POINT_DTYPE)
     assert len(pts) == node.core.world.boundary_count
     assert pts["pressure"].max() > 0        # pressed by the fluid
+
+
+def test_obstacle_wrench(bridge, slab_tank):
+    """A scene's obstacle gets its WrenchStamped over DDS with each cloud,
+    stamped as the cloud: the water resting on the slab presses it down,
+    and its torque about the frame's origin is about the slab's centre
+    x = 0.15 m times that force (lever arm within the slab's half length
+    0.1 m plus the kernel's reach 0.02 m)."""
+    node, probe, ex = bridge(scene=str(slab_tank), publish_rate=50.0,
+                             steps_per_publish=20, reliability="reliable")
+    clouds, wrenches = [], []
+    probe.create_subscription(PointCloud2, "/sph/particles", clouds.append,
+                              _qos(reliable=True, depth=100))
+    probe.create_subscription(WrenchStamped, "/sph/obstacle_1/wrench",
+                              wrenches.append, _qos(reliable=True, depth=100))
+    assert spin_until(ex, lambda: len(wrenches) >= 10)
+    stamps = {(c.header.stamp.sec, c.header.stamp.nanosec) for c in clouds}
+    last = wrenches[-1]
+    assert last.header.frame_id == "sph"
+    assert (last.header.stamp.sec, last.header.stamp.nanosec) in stamps
+    f, t = last.wrench.force, last.wrench.torque
+    assert f.y < 0 and f.z == 0 and t.x == 0 and t.y == 0
+    assert abs(t.z - 0.15 * f.y) <= 0.12 * np.hypot(f.x, f.y)
 
 
 def test_services_pause_and_reset(bridge):

@@ -180,6 +180,11 @@ def standin(monkeypatch):
            PointField=t["sensor_msgs/msg/PointField"])
     module("std_msgs")
     module("std_msgs.msg", Header=t["std_msgs/msg/Header"])
+    module("geometry_msgs")
+    module("geometry_msgs.msg",
+           WrenchStamped=t["geometry_msgs/msg/WrenchStamped"],
+           Wrench=t["geometry_msgs/msg/Wrench"],
+           Vector3=t["geometry_msgs/msg/Vector3"])
     module("builtin_interfaces")
     module("builtin_interfaces.msg", Time=t["builtin_interfaces/msg/Time"])
     module("rosgraph_msgs")
@@ -342,3 +347,20 @@ def test_main_after_a_shutdown_from_outside(standin, hydro, monkeypatch,
         with pytest.raises(RuntimeError, match="context is invalid"):
             main()
     assert not state["ok"]              # shut down either way
+
+
+def test_obstacle_wrench_publishers(standin, slab_tank):
+    """One WrenchStamped publisher per obstacle, sph/obstacle_K/wrench with
+    the cloud's QoS, each tick's message with the cloud's header."""
+    node = _node(standin, scene_file=str(slab_tank), reliability="reliable")
+    cloud, boundary, wrench = node.publishers
+    assert wrench.topic == "sph/obstacle_1/wrench"
+    assert wrench.qos is cloud.qos
+    tick = node.timers[0][1]
+    for _ in range(3):
+        tick()
+    assert len(wrench.messages) == 3
+    assert wrench.messages[-1].header == cloud.messages[-1].header
+    f, _ = node.core.world.body_wrench(1)
+    assert wrench.messages[-1].wrench.force.y == f[1] < 0
+    node.destroy_node()

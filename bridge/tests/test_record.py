@@ -11,6 +11,19 @@ from sph_bridge.record import main, record
 STEPS, EVERY = 30, 5
 
 
+def messages_by_topic(path) -> dict:
+    """topic -> [(timestamp, message)] of a bag, read by rosbags."""
+    from rosbags.rosbag2 import Reader
+    from rosbags.typesys import Stores, get_typestore
+    ts = get_typestore(Stores.ROS2_JAZZY)
+    got = {}
+    with Reader(path) as r:
+        for conn, t, raw in r.messages():
+            got.setdefault(conn.topic, []).append(
+                (t, ts.deserialize_cdr(raw, conn.msgtype)))
+    return got
+
+
 @pytest.fixture
 def bag(hydro, tmp_path):
     path = tmp_path / "bag"
@@ -76,19 +89,11 @@ def test_dynamic_walls_boundary_with_each_cloud(hydro, tmp_path):
     """Dynamic walls: a boundary message beside each cloud, at its
     timestamp, holding the boundary pressures of that step (as a world
     stepped the same way gives them)."""
-    from rosbags.rosbag2 import Reader
-    from rosbags.typesys import Stores, get_typestore
-
     from sph_bridge.binding import BOUNDARY, World
-    ts = get_typestore(Stores.ROS2_JAZZY)
     dyn = ["fluid.boundary_pressure=dynamic"]
     n = record(hydro, tmp_path / "bag", steps=STEPS, every=EVERY,
                overrides=dyn)
-    with Reader(tmp_path / "bag") as r:
-        got = {}
-        for conn, t, raw in r.messages():
-            got.setdefault(conn.topic, []).append(
-                (t, ts.deserialize_cdr(raw, conn.msgtype)))
+    got = messages_by_topic(tmp_path / "bag")
     clouds, walls = got["/sph/particles"], got["/sph/boundary"]
     assert len(clouds) == len(walls) == n == STEPS // EVERY + 1
     assert [t for t, _ in walls] == [t for t, _ in clouds]
@@ -101,6 +106,29 @@ def test_dynamic_walls_boundary_with_each_cloud(hydro, tmp_path):
         assert np.array_equal(unpack(msg.data)["pressure"],
                               p.astype(np.float32))
     assert want[-1].max() > 0 and not np.array_equal(want[0], want[-1])
+
+
+def test_obstacle_wrenches_with_each_cloud(slab_tank, tmp_path):
+    """A scene's obstacle: a WrenchStamped beside each cloud, at its
+    timestamp, holding World.body_wrench of that state."""
+    from sph_bridge.binding import World
+    n = record(slab_tank, tmp_path / "bag", steps=60, every=20)
+    got = messages_by_topic(tmp_path / "bag")
+    clouds, wrenches = got["/sph/particles"], got["/sph/obstacle_1/wrench"]
+    assert len(wrenches) == len(clouds) == n == 4
+    assert [t for t, _ in wrenches] == [t for t, _ in clouds]
+    with World(slab_tank) as w:
+        want = [w.body_wrench(1)]
+        for _ in range(3):
+            w.step(20)
+            want.append(w.body_wrench(1))
+    for (_, msg), (f, t) in zip(wrenches, want):
+        assert msg.header.frame_id == "sph"
+        got_f = msg.wrench.force
+        got_t = msg.wrench.torque
+        assert [got_f.x, got_f.y, got_f.z] == list(f)
+        assert [got_t.x, got_t.y, got_t.z] == list(t)
+    assert want[-1][0][1] < 0  # the water presses on the slab
 
 
 def test_restart_from_a_checkpoint(hydro, tmp_path, capsys):
