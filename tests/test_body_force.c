@@ -204,19 +204,11 @@ static void test_threads(void **state)
     sph_world_destroy(b);
 }
 
-/* The tanks below: 2-D, 5 mm spacing, the hydrostatic scene's fluid
-** (its viscosity settles them in 2 s); then a container, fluid and
-** obstacle. */
-#define TANK_2D                                                          \
-    "[simulation]\ndimension = 2\nspacing = 0.005\ntime_step = 1e-3\n"   \
-    "adaptive = true\nend_time = 2\ngravity = 0 -9.81\n"                 \
-    "[fluid]\ndensity = 1000\nstiffness = 2e5\nviscosity = 0.01\n"
-
-/* A world of text stepped to t = 2 s, settled: its kinetic energy a
-** millionth of M g H. */
-static sph_world *settled(const char *text, double H)
+/* A world of a validation scene stepped to t = 2 s, settled: its
+** kinetic energy a millionth of M g H. */
+static sph_world *settled(const char *path, double H)
 {
-    sph_world *w = make_world(text, NULL, 0, 0);
+    sph_world *w = open_scene(path, NULL, 0, 0);
     sph_stats s;
     while (sph_world_time(w) < 2.0)
         assert_int_equal(sph_world_step(w), SPH_OK);
@@ -225,61 +217,63 @@ static sph_world *settled(const char *text, double H)
     return w;
 }
 
-/* Archimedes: a box of 0.08 m x 0.06 m held under 0.11 m of water in a
-** settled tank feels rho0 g A = 47.09 N/m upwards and no net sideways
-** force. The box's face pressures are the fluid's, whose slope is 2.6 %
-** steep at h = dx (validation case 2), and its corners are resolved by
-** 16 x 12 particles: within 4 % (1.024 measured; 1.008 at half the
-** spacing, make validate). The floor carries the water's weight and the
+/* Archimedes (tests/validation/scenes/buoyancy_2d.ini): a box of 0.08 m
+** x 0.06 m, its centre 0.14 m under water, in a settled tank feels
+** rho_c g A upwards, rho_c = rho0 (1 + p_c/k) the density of the water
+** around it (p = k (rho/rho0 - 1), p_c = rho0 g 0.14 m): 47.41 N/m, and no
+** net sideways force. The box's corners are resolved by 16 x 12
+** particles and its face pressures carry the 2.6 % slope of the column at
+** h = dx (validation case 2): within 3 % (1.017 measured; 1.001 at half
+** the spacing, case 6). The floor carries the water's weight and the
 ** box's reaction, the sum test above in the settled state. */
 static void test_archimedes(void **state)
 {
-    sph_world *w = settled(TANK_2D "[container]\nmin = 0 0\nmax = 0.2 0.35\n"
-                           "[fluid_block]\nmin = 0 0\nmax = 0.2 0.25\n"
-                           "[obstacle]\nmin = 0.06 0.08\nmax = 0.14 0.14\n",
-                           0.25);
-    const double g = 9.81, lift = 1000 * g * 0.08 * 0.06;
+    sph_world *w = settled("tests/validation/scenes/buoyancy_2d.ini", 0.25);
+    const double g = 9.81;
+    const double lift = 1000 * g * 0.08 * 0.06 * (1 + 1000 * g * 0.14 / 2e5);
     double box[3], floor[3];
     sph_stats s;
     (void)state;
     sph_world_stats(w, &s, sizeof s);
     assert_int_equal(sph_world_body_force(w, 1, box, NULL), SPH_OK);
     assert_int_equal(sph_world_body_force(w, 0, floor, NULL), SPH_OK);
-    print_message("buoyancy %.4f N/m, rho0 g A %.4f (ratio %.4f); floor "
+    print_message("buoyancy %.4f N/m, rho_c g A %.4f (ratio %.4f); floor "
                   "%.4f, M g + buoyancy %.4f\n", box[1], lift, box[1] / lift,
                   -floor[1], s.total_mass * g + box[1]);
-    assert_near(box[1] / lift, 1.0, 0.04);
+    assert_near(box[1] / lift, 1.0, 0.03);
     assert_true(fabs(box[0]) < 1e-6 * lift);
     assert_near(-floor[1], s.total_mass * g + box[1],
                 1e-3 * s.total_mass * g); /* as settled as case 2 */
     sph_world_destroy(w);
 }
 
-/* A dam: a plate two particles thick from the floor up, water of depth
-** H = 0.15 m on one side only. Once settled the water pushes it with
-** rho0 g H^2 / 2 = 110.4 N/m, applied at H/3 above the floor, so its
-** moment about the plate's foot q = (0.1, 0) is -rho0 g H^3 / 6 =
-** -5.518 N m/m (torque about the origin minus q x F). */
+/* A dam (tests/validation/scenes/dam_plate_2d.ini): a plate from the
+** floor up, water on one side only, of depth H = 0.15 m at rho0. Settled,
+** the weakly compressible column (p(d) = k (exp(rho0 g d/k) - 1), sunk to
+** H (1 - eps/2), eps = rho0 g H / k = 0.00736) pushes it with
+** rho0 g H^2 / 2 (1 - 2 eps/3) = 109.82 N/m at H/3 (1 - 7 eps/12) =
+** 0.04979 m above the floor, to first order in eps (case 6): the moment
+** about the plate's foot q = (0.1, 0) is minus the two's product (the
+** torque about the origin minus q x F). Within 3 % (0.985 measured) and
+** the centre within 2 % (1.009). */
 static void test_dam_plate(void **state)
 {
-    sph_world *w = settled(TANK_2D "[container]\nmin = 0 0\nmax = 0.2 0.3\n"
-                           "[fluid_block]\nmin = 0 0\nmax = 0.1 0.15\n"
-                           "[obstacle]\nmin = 0.1 0\nmax = 0.11 0.3\n",
-                           0.15);
-    const double rho0g = 1000 * 9.81, H = 0.15;
-    double f[3], t[3], foot, push = rho0g * H * H / 2;
+    sph_world *w = settled("tests/validation/scenes/dam_plate_2d.ini", 0.15);
+    const double rho0g = 1000 * 9.81, H = 0.15, eps = rho0g * H / 2e5;
+    const double push = rho0g * H * H / 2 * (1 - 2 * eps / 3);
+    const double centre = H / 3 * (1 - 7 * eps / 12);
+    double f[3], t[3], foot;
     (void)state;
     assert_int_equal(sph_world_body_force(w, 1, f, t), SPH_OK);
     foot = t[2] - (0.1 * f[1] - 0.0 * f[0]);
-    print_message("plate: F = %.4f %.4f N/m (rho0 g H^2/2 = %.4f, ratio "
-                  "%.4f); moment about the foot %.4f N m/m (by hand %.4f), "
-                  "centre of pressure %.5f m (H/3 = %.5f)\n", f[0], f[1],
-                  push, f[0] / push, foot, -push * H / 3, -foot / f[0],
-                  H / 3);
-    assert_near(f[0] / push, 1.0, 0.05);
+    print_message("plate: F = %.4f %.4f N/m (by hand %.4f, ratio %.4f); "
+                  "moment about the foot %.4f N m/m (by hand %.4f), centre "
+                  "of pressure %.5f m (by hand %.5f)\n", f[0], f[1], push,
+                  f[0] / push, foot, -push * centre, -foot / f[0], centre);
+    assert_near(f[0] / push, 1.0, 0.03);
     assert_true(fabs(f[1]) < 0.05 * push);
-    assert_near(foot / (-push * H / 3), 1.0, 0.05);
-    assert_near(-foot / f[0], H / 3, 0.02 * H);
+    assert_near(foot / (-push * centre), 1.0, 0.04);
+    assert_near(-foot / f[0] / centre, 1.0, 0.02);
     sph_world_destroy(w);
 }
 

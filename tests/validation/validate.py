@@ -4,7 +4,7 @@ out/validation/report.md with the PNG plots beside it. Exits 1 if any
 figure fails.
 
     python tests/validation/validate.py [--quick] [--out DIR]
-        [--cases dam_break,hydrostatic,poiseuille,conservation,report]
+        [--cases dam_break,hydrostatic,poiseuille,conservation,report,forces]
         [--threads N]
 
 --quick runs coarser resolutions and shorter times with the same pass
@@ -29,6 +29,7 @@ CASES = {
     "poiseuille": "case_poiseuille",
     "conservation": "case_conservation",
     "report": "case_report_study",
+    "forces": "case_forces",
 }
 
 
