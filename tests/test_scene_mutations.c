@@ -3,7 +3,7 @@
 ** mutated thousands of ways with a fixed seed (bytes flipped, spans cut,
 ** lines repeated, values swapped for extremes, sections added, text cut
 ** short), each either build a world that steps and reads back finite
-** numbers, or fail with a known status and a message that starts with
+** numbers (the forces on its bodies too), or fail with a known status and a message that starts with
 ** the scene's name and, where it names a line, a line the text has.
 ** Under `make asan` the same runs check every access and every free.
 ** (tests/fuzz/ holds the coverage-guided form of this for libFuzzer.)
@@ -170,9 +170,11 @@ static void check_failure(int32_t rc, const sph_world *w, const char *text,
 }
 
 /* A built world: two steps; while they succeed, every particle's
-** position and density are finite. */
+** position and density are finite; after them, the force and torque on
+** every body (the container and each obstacle) are. */
 static void check_world(sph_world *w, const char *text)
 {
+    int32_t body;
     int k;
     for (k = 0; k < 2; k++) {
         int32_t rc = sph_world_step(w);
@@ -197,6 +199,17 @@ static void check_world(sph_world *w, const char *text)
                 }
             free(x);
             free(rho);
+        }
+    }
+    assert_true(sph_world_body_count(w) >= 1);
+    for (body = 0; body < sph_world_body_count(w); body++) {
+        double f[3], t[3];
+        assert_int_equal(sph_world_body_force(w, body, f, t), SPH_OK);
+        if (!isfinite(f[0] + f[1] + f[2] + t[0] + t[1] + t[2])) {
+            print_error("body %d: force %g %g %g, torque %g %g %g\n--- "
+                        "scene:\n%s\n", body, f[0], f[1], f[2], t[0], t[1],
+                        t[2], text);
+            fail();
         }
     }
 }

@@ -2,7 +2,7 @@
 ** fuzz_scene.c - libFuzzer target for the scene reader and world builder
 ** (`make fuzz`). The input is scene text; after a line "%%" each line is
 ** an override ("section.key=value", at most 8). A world that builds is
-** stepped twice. Sanitizers catch bad accesses; the target aborts when a
+** stepped twice, and the forces on its bodies read. Sanitizers catch bad accesses; the target aborts when a
 ** failure lacks a known status or a message that starts with the scene's
 ** name or the override's number, as tests/test_scene_mutations.c asserts.
 */
@@ -59,6 +59,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             rc = sph_world_step(w);
         if (rc != SPH_OK && rc != SPH_ERROR_UNSTABLE)
             abort();
+        for (k = 0; k < sph_world_body_count(w); k++) {
+            double f[3], t[3];
+            if (sph_world_body_force(w, k, f, t) != SPH_OK)
+                abort();
+        }
     }
     sph_world_destroy(w);
     free(text);
