@@ -8,7 +8,9 @@ column of every run (the report's chapter 5 studies).
 
 Writes DIR/sweep.csv (value, then the statistics of every row) and
 DIR/sweep_COLUMN.png; a run that becomes unstable is kept up to that step
-and marked in the CSV.
+and marked in the CSV. A scene with obstacles adds the columns
+obstacle_K_force_x, _y, _z (the fluid's force on obstacle K, as the sph
+command's stats.csv has them), which --column can plot.
 """
 
 from __future__ import annotations
@@ -18,10 +20,24 @@ import csv
 import pathlib
 import sys
 
-from .binding import Stats, UnstableError, World
+from .binding import SphError, Stats, UnstableError, World
 
 COLUMNS = [name for name, _ in Stats._fields_
            if name not in ("momentum", "wall_force")]
+
+
+def obstacle_columns(obstacles: int) -> list[str]:
+    return [f"obstacle_{k}_force_{a}" for k in range(1, obstacles + 1)
+            for a in "xyz"]
+
+
+def row(w) -> dict:
+    """A world's statistics and the force on each of its obstacles."""
+    r = w.stats().as_dict()
+    for k in range(1, w.body_count):
+        for a, f in zip("xyz", w.body_force(k)):
+            r[f"obstacle_{k}_force_{a}"] = float(f)
+    return r
 
 
 def run_one(scene, key: str, value: str, sets=(), steps=None, end_time=None,
@@ -32,15 +48,15 @@ def run_one(scene, key: str, value: str, sets=(), steps=None, end_time=None,
     t_end = end_time if end_time is not None else w.number("simulation.end_time")
     rows, status = [], "ok"
     try:
-        rows.append(w.stats().as_dict())
+        rows.append(row(w))
         while (steps is None and w.time < t_end * (1 - 1e-12)) or \
                 (steps is not None and w.step_count < steps):
             w.step()
             if w.step_count % every == 0:
-                rows.append(w.stats().as_dict())
+                rows.append(row(w))
     except UnstableError:
         status = f"unstable at step {w.step_count}"
-        rows.append(w.stats().as_dict())
+        rows.append(row(w))
     finally:
         w.close()
     return rows, status
@@ -50,7 +66,13 @@ def sweep(scene, key: str, values, column: str = "avg_density_error",
           sets=(), steps=None, end_time=None, out="out/sweep", every=1,
           threads: int = 0, title: str | None = None):
     """Runs every value; writes the CSV and the overlay plot; returns
-    {value: (rows, status)} and the files written."""
+    {value: (rows, status)} and the files written. A column the scene
+    does not have raises ValueError before anything runs."""
+    with World(scene, overrides=list(sets)) as w:
+        columns = COLUMNS + obstacle_columns(w.body_count - 1)
+    if column not in columns:
+        raise ValueError(f"--column: '{column}' is not one of "
+                         f"{', '.join(columns)}")
     out = pathlib.Path(out)
     out.mkdir(parents=True, exist_ok=True)
     results = {}
@@ -60,10 +82,10 @@ def sweep(scene, key: str, values, column: str = "avg_density_error",
     csv_path = out / "sweep.csv"
     with open(csv_path, "w", newline="") as f:
         wr = csv.writer(f)
-        wr.writerow([key, "status"] + COLUMNS)
+        wr.writerow([key, "status"] + columns)
         for v, (rows, status) in results.items():
             for r in rows:
-                wr.writerow([v, status] + [r[c] for c in COLUMNS])
+                wr.writerow([v, status] + [r[c] for c in columns])
     png = out / f"sweep_{column}.png"
     plot(results, key, column, png, title)
     return results, [csv_path, png]
@@ -97,7 +119,9 @@ def main(argv=None) -> int:
     ap.add_argument("scene")
     ap.add_argument("--key", required=True, help="section.key to vary")
     ap.add_argument("--values", required=True, help="comma-separated values")
-    ap.add_argument("--column", default="avg_density_error", choices=COLUMNS)
+    ap.add_argument("--column", default="avg_density_error",
+                    help=f"one of {', '.join(COLUMNS)}, or with obstacles "
+                    "obstacle_K_force_x, _y, _z")
     ap.add_argument("--set", action="append", default=[], dest="sets",
                     metavar="SECTION.KEY=VALUE")
     g = ap.add_mutually_exclusive_group()
@@ -107,9 +131,13 @@ def main(argv=None) -> int:
     ap.add_argument("--out", default="out/sweep")
     ap.add_argument("--threads", type=int, default=0)
     a = ap.parse_args(argv)
-    results, files = sweep(a.scene, a.key, a.values.split(","), a.column,
-                           a.sets, a.steps, a.end_time, a.out, a.every,
-                           a.threads)
+    try:
+        results, files = sweep(a.scene, a.key, a.values.split(","),
+                               a.column, a.sets, a.steps, a.end_time, a.out,
+                               a.every, a.threads)
+    except (ValueError, SphError) as e:
+        print(f"sweep: {getattr(e, 'message', e)}", file=sys.stderr)
+        return 2
     for v, (rows, status) in results.items():
         print(f"{a.key}={v}: {len(rows)} rows, {status}")
     for f in files:
