@@ -14,7 +14,10 @@ node's ~/save, World.save).
 The boundary goes on rt/sph/boundary, reliable and transient-local as the
 node offers it: once, or with dynamic walls (fluid.boundary_pressure =
 dynamic, whose particles' density and pressure change) with each cloud,
-at its stamp.
+at its stamp. A scene's obstacles get geometry_msgs/WrenchStamped on
+rt/sph/obstacle_K/wrench with each cloud, at its stamp (the fluid's force
+on obstacle K and its torque about the frame's origin, as the node
+publishes them).
 
 The data field is declared sequence<uint8>, as ROS's uint8[] is, so the
 type description matches; Cyclone's Python serialiser would write such a
@@ -71,6 +74,26 @@ class PointCloud2_(IdlStruct, typename="sensor_msgs::msg::dds_::PointCloud2_"):
     is_dense: bool = False
 
 
+@dataclass
+class Vector3_(IdlStruct, typename="geometry_msgs::msg::dds_::Vector3_"):
+    x: float = 0.0
+    y: float = 0.0
+    z: float = 0.0
+
+
+@dataclass
+class Wrench_(IdlStruct, typename="geometry_msgs::msg::dds_::Wrench_"):
+    force: Vector3_ = field(default_factory=Vector3_)
+    torque: Vector3_ = field(default_factory=Vector3_)
+
+
+@dataclass
+class WrenchStamped_(IdlStruct,
+                     typename="geometry_msgs::msg::dds_::WrenchStamped_"):
+    header: Header_ = field(default_factory=Header_)
+    wrench: Wrench_ = field(default_factory=Wrench_)
+
+
 def _bulk_data_field() -> None:
     """Serialises PointCloud2_.data as one block (see the module's doc)."""
     from cyclonedds.idl._machinery import BytesMachine
@@ -88,12 +111,25 @@ def ros_topic(name: str) -> str:
     return "rt/" + name.lstrip("/")
 
 
+def _header(stamp_ns: int, frame_id: str) -> Header_:
+    return Header_(stamp=Time_(sec=stamp_ns // 1_000_000_000,
+                               nanosec=stamp_ns % 1_000_000_000),
+                   frame_id=frame_id)
+
+
+def wrench_sample(force, torque, stamp_ns: int,
+                  frame_id: str) -> WrenchStamped_:
+    def vec(v):
+        return Vector3_(x=float(v[0]), y=float(v[1]), z=float(v[2]))
+    return WrenchStamped_(header=_header(stamp_ns, frame_id),
+                          wrench=Wrench_(force=vec(force),
+                                         torque=vec(torque)))
+
+
 def cloud_sample(data, stamp_ns: int, frame_id: str) -> PointCloud2_:
     n = len(data) // POINT_STEP
     return PointCloud2_(
-        header=Header_(stamp=Time_(sec=stamp_ns // 1_000_000_000,
-                                   nanosec=stamp_ns % 1_000_000_000),
-                       frame_id=frame_id),
+        header=_header(stamp_ns, frame_id),
         height=1, width=n,
         fields=[PointField_(name=f, offset=4 * i, datatype=FLOAT32, count=1)
                 for i, f in enumerate(FIELD_NAMES)],
@@ -102,13 +138,14 @@ def cloud_sample(data, stamp_ns: int, frame_id: str) -> PointCloud2_:
 
 
 class DdsPublisher:
-    """A DDS writer of PointCloud2 on a ROS topic, keep-last `depth`
-    (1: a late reader gets the newest cloud; a reliable writer keeps the
-    last `depth` clouds for resending lost fragments)."""
+    """A DDS writer of PointCloud2 (or, with msgtype=WrenchStamped_, of
+    wrenches) on a ROS topic, keep-last `depth` (1: a late reader gets
+    the newest cloud; a reliable writer keeps the last `depth` clouds
+    for resending lost fragments)."""
 
     def __init__(self, topic: str = "/sph/particles", reliable: bool = True,
                  domain_id: int = 0, transient_local: bool = False,
-                 depth: int = 1, participant=None):
+                 depth: int = 1, participant=None, msgtype=PointCloud2_):
         from cyclonedds.core import Policy, Qos
         from cyclonedds.domain import DomainParticipant
         from cyclonedds.pub import DataWriter
@@ -120,22 +157,28 @@ class DdsPublisher:
                     else Policy.Reliability.BestEffort,
                     Policy.Durability.TransientLocal if transient_local
                     else Policy.Durability.Volatile]
-        self.topic = Topic(self.participant, ros_topic(topic), PointCloud2_)
+        self.topic = Topic(self.participant, ros_topic(topic), msgtype)
         self.writer = DataWriter(self.participant, self.topic, Qos(*policies))
 
     def publish(self, data, stamp_ns: int, frame_id: str = "sph") -> None:
         self.writer.write(cloud_sample(data, stamp_ns, frame_id))
+
+    def publish_wrench(self, force, torque, stamp_ns: int,
+                       frame_id: str = "sph") -> None:
+        self.writer.write(wrench_sample(force, torque, stamp_ns, frame_id))
 
     def matched(self) -> int:
         return self.writer.get_matched_subscriptions().__len__()
 
 
 def run(world, pub, boundary_pub, rate: float, steps_per_publish: int,
-        count: int = 0, frame_id: str = "sph", clock=time.time_ns) -> int:
+        count: int = 0, frame_id: str = "sph", clock=time.time_ns,
+        wrench_pubs=()) -> int:
     """Publishes a cloud of world on pub every 1/rate s, stepping
     steps_per_publish steps between clouds, until count clouds (0: no
     end) or Ctrl-C; the boundary on boundary_pub once, or with each cloud
-    for dynamic walls. Returns the clouds sent."""
+    for dynamic walls; obstacle K's wrench on wrench_pubs[K - 1] with
+    each cloud. Returns the clouds sent."""
     live = world.dynamic_walls
     packer = CloudPacker()
     sent, period = 0, 1.0 / rate
@@ -147,6 +190,8 @@ def run(world, pub, boundary_pub, rate: float, steps_per_publish: int,
                 boundary_pub.publish(packer.from_world(world, BOUNDARY),
                                      stamp, frame_id)
             pub.publish(packer.from_world(world), stamp, frame_id)
+            for k, wpub in enumerate(wrench_pubs, 1):
+                wpub.publish_wrench(*world.body_wrench(k), stamp, frame_id)
             sent += 1
             world.step(steps_per_publish)
             time.sleep(max(0.0, period - (time.monotonic() - t0)))
@@ -183,12 +228,17 @@ def main(argv=None) -> int:
     # as the node offers it: late readers get the newest boundary
     boundary_pub = DdsPublisher(a.boundary_topic, transient_local=True,
                                 participant=pub.participant)
+    wrench_pubs = [DdsPublisher(f"/sph/obstacle_{k}/wrench",
+                                reliable=not a.best_effort,
+                                participant=pub.participant,
+                                msgtype=WrenchStamped_)
+                   for k in range(1, w.body_count)]
     deadline = time.monotonic() + a.wait_subscriber
     while a.wait_subscriber and pub.matched() == 0 and \
             time.monotonic() < deadline:
         time.sleep(0.05)
     sent = run(w, pub, boundary_pub, a.rate, a.steps_per_publish, a.count,
-               a.frame_id)
+               a.frame_id, wrench_pubs=wrench_pubs)
     print(f"dds: {sent} clouds on {ros_topic(a.topic)}, the boundary on "
           f"{ros_topic(a.boundary_topic)}", file=sys.stderr)
     return 0

@@ -79,6 +79,10 @@ class _Sink:
     def publish(self, data, stamp_ns, frame_id):
         self.sent.append((bytes(data), stamp_ns, frame_id))
 
+    def publish_wrench(self, force, torque, stamp_ns, frame_id):
+        self.sent.append((np.array(force), np.array(torque), stamp_ns,
+                          frame_id))
+
 
 def test_run_boundary_once_or_with_each_cloud(hydro):
     """run(): static walls' boundary goes once, before the first cloud;
@@ -150,7 +154,7 @@ def test_main_restarts_from_a_checkpoint(hydro, tmp_path, monkeypatch,
         def matched(self):
             return 1
 
-    def fake_run(world, *args):
+    def fake_run(world, *args, **kw):
         seen.append((world.step_count, world.positions()))
         return 0
     monkeypatch.setattr(dds, "DdsPublisher", Publisher)
@@ -161,3 +165,64 @@ def test_main_restarts_from_a_checkpoint(hydro, tmp_path, monkeypatch,
     assert dds.main([str(hydro), "--restart", str(ck),
                      "--set", "fluid.stiffness=1e3"]) == 2
     assert "hydro.ckpt" in capsys.readouterr().err and made == []
+
+
+def test_wrench_cdr_matches_ros():
+    """The obstacle's WrenchStamped_ serialises as rosbags' ROS 2 Jazzy
+    geometry_msgs/WrenchStamped does, byte for byte."""
+    from rosbags.typesys import Stores, get_typestore
+
+    from sph_bridge.wrench import make_wrench
+    ts = get_typestore(Stores.ROS2_JAZZY)
+    f, t = (1.5, -2.25, 0.0), (0.0, 0.0, -0.125)
+    ours = dds.wrench_sample(f, t, 123_456_789_012, "sph").serialize()
+    ref = ts.serialize_cdr(make_wrench(rosbags_family(ts), f, t,
+                                       123_456_789_012, "sph"),
+                           "geometry_msgs/msg/WrenchStamped")
+    assert ours == bytes(ref)
+    assert dds.WrenchStamped_.__idl_typename__ == \
+        "geometry_msgs::msg::dds_::WrenchStamped_"
+
+
+def test_run_wrench_with_each_cloud(slab_tank):
+    """run(): obstacle K's wrench goes with each cloud, at its stamp,
+    holding World.body_wrench of that state."""
+    clouds, walls, wrench = _Sink(), _Sink(), _Sink()
+    stamps = iter(range(10**9, 10**10, 10**9))
+    with World(slab_tank) as w:
+        sent = dds.run(w, clouds, walls, rate=1000.0, steps_per_publish=20,
+                       count=3, clock=lambda: next(stamps),
+                       wrench_pubs=[wrench])
+    assert sent == 3 and len(wrench.sent) == 3
+    assert [s[2] for s in wrench.sent] == [s for _, s, _ in clouds.sent]
+    with World(slab_tank) as w:
+        for force, torque, _, frame in wrench.sent:
+            f, t = w.body_wrench(1)
+            assert frame == "sph"
+            assert np.array_equal(force, f) and np.array_equal(torque, t)
+            w.step(20)
+    assert wrench.sent[-1][0][1] < 0        # the water presses on the slab
+
+
+def test_main_makes_a_wrench_publisher_per_obstacle(slab_tank, monkeypatch):
+    """main(): one WrenchStamped_ writer per obstacle, on
+    /sph/obstacle_K/wrench in the cloud's participant, handed to run().
+    (Publishers and loop stand in.)"""
+    made, given = [], []
+
+    class Publisher:
+        def __init__(self, topic, **kw):
+            made.append((topic, kw.get("msgtype")))
+            self.participant = "the cloud's"
+
+        def matched(self):
+            return 1
+
+    def fake_run(world, pub, boundary_pub, *args, wrench_pubs=(), **kw):
+        given.extend(wrench_pubs)
+        return 0
+    monkeypatch.setattr(dds, "DdsPublisher", Publisher)
+    monkeypatch.setattr(dds, "run", fake_run)
+    assert dds.main([str(slab_tank)]) == 0
+    assert made[-1] == ("/sph/obstacle_1/wrench", dds.WrenchStamped_)
+    assert len(given) == 1 and given[0].participant == "the cloud's"

@@ -620,6 +620,30 @@ def test_node_process_and_ctrl_c(ros_env, hydro, scene, extra, count):
     assert f"{count} fluid" in out          # the node's start-up line
 
 
+def _cyclone_to_rclpy(msg_type, topic, publisher, send, count):
+    """What a real rclpy subscriber on Fast DDS gets from a Cyclone DDS
+    writer: it subscribes to topic, publisher() makes the writer, both
+    match, send(writer) writes; returns the count messages received."""
+    rclpy.init()
+    try:
+        probe = rclpy.create_node("probe")
+        ex = SingleThreadedExecutor()
+        ex.add_node(probe)
+        got = []
+        probe.create_subscription(msg_type, topic, got.append,
+                                  _qos(reliable=True, depth=10))
+        pub = publisher()
+        assert spin_until(ex, lambda: pub.matched() == 1 and
+                          probe.count_publishers(topic) == 1)
+        send(pub)
+        assert spin_until(ex, lambda: len(got) == count)
+        ex.shutdown()
+        probe.destroy_node()
+        return got
+    finally:
+        rclpy.shutdown()
+
+
 def test_cyclonedds_publisher_to_rclpy(ros_env, hydro, loopback_dds):
     """sph_bridge.dds (Cyclone DDS and this package's own IDL of
     PointCloud2) publishes what a real rclpy node on Fast DDS, another
@@ -628,37 +652,47 @@ def test_cyclonedds_publisher_to_rclpy(ros_env, hydro, loopback_dds):
     dds = pytest.importorskip("sph_bridge.dds")
     from sph_bridge.pointcloud import CloudPacker
     topic = f"/sph/interop_{os.getpid()}"
-    rclpy.init()
-    try:
-        probe = rclpy.create_node("probe")
-        ex = SingleThreadedExecutor()
-        ex.add_node(probe)
-        got = []
-        probe.create_subscription(PointCloud2, topic, got.append,
-                                  _qos(reliable=True, depth=10))
-        pub = dds.DdsPublisher(topic, domain_id=DOMAIN, depth=10)
-        assert spin_until(ex, lambda: pub.matched() == 1 and
-                          probe.count_publishers(topic) == 1)
+    sent = []
+
+    def send(pub):
         with World(hydro) as w:
             packer = CloudPacker()
-            sent = []
             for i in range(3):
                 data = packer.from_world(w).copy()
                 sent.append(data)
                 pub.publish(data, 10**9 * (i + 1) + 7, "sph")
                 w.step(4)
-        assert spin_until(ex, lambda: len(got) == 3)
-        for i, msg in enumerate(got):
-            assert (msg.header.stamp.sec, msg.header.stamp.nanosec) == \
-                (i + 1, 7)
-            assert msg.header.frame_id == "sph" and msg.width == 800
-            assert [f.name for f in msg.fields] == list(FIELD_NAMES)
-            assert bytes(msg.data) == sent[i].tobytes()
-        assert not np.array_equal(sent[0], sent[2])    # the world moved
-        ex.shutdown()
-        probe.destroy_node()
-    finally:
-        rclpy.shutdown()
+    got = _cyclone_to_rclpy(
+        PointCloud2, topic,
+        lambda: dds.DdsPublisher(topic, domain_id=DOMAIN, depth=10), send, 3)
+    for i, msg in enumerate(got):
+        assert (msg.header.stamp.sec, msg.header.stamp.nanosec) == \
+            (i + 1, 7)
+        assert msg.header.frame_id == "sph" and msg.width == 800
+        assert [f.name for f in msg.fields] == list(FIELD_NAMES)
+        assert bytes(msg.data) == sent[i].tobytes()
+    assert not np.array_equal(sent[0], sent[2])    # the world moved
+
+
+def test_cyclonedds_wrench_to_rclpy(ros_env, loopback_dds):
+    """sph_bridge.dds's obstacle wrench (this package's IDL of
+    WrenchStamped) reaches a real rclpy subscriber on Fast DDS as
+    geometry_msgs/WrenchStamped, every number as sent."""
+    dds = pytest.importorskip("sph_bridge.dds")
+    topic = f"/sph/wrench_interop_{os.getpid()}"
+    got = _cyclone_to_rclpy(
+        WrenchStamped, topic,
+        lambda: dds.DdsPublisher(topic, domain_id=DOMAIN, depth=10,
+                                 msgtype=dds.WrenchStamped_),
+        lambda pub: pub.publish_wrench((1.5, -84.25, 0.0),
+                                       (0.0, 0.0, -12.625),
+                                       2 * 10**9 + 9, "sph"), 1)
+    m = got[0]
+    assert (m.header.stamp.sec, m.header.stamp.nanosec) == (2, 9)
+    assert m.header.frame_id == "sph"
+    f, t = m.wrench.force, m.wrench.torque
+    assert (f.x, f.y, f.z, t.x, t.y, t.z) == (1.5, -84.25, 0.0, 0.0, 0.0,
+                                              -12.625)
 
 
 def test_readme_listener(ros_env, hydro, tmp_path):
