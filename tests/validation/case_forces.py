@@ -62,10 +62,35 @@ def plate(dx: float, threads: int, extra=()) -> dict:
                 eps=eps)
 
 
+CHANNEL = 0.05                # m, dam_plate_3d.ini's width (z)
+
+
+def plate_3d(threads: int) -> dict:
+    """dam_plate_3d.ini at 5 mm: the push over rho0 g H^2 / 2 (1 - 2 eps/3)
+    times the channel's width, the centre of pressure's height over
+    H/3 (1 - 7 eps/12) (the moment about the foot's line, along z) and
+    its place across the channel over the middle, W/2 (the moment about
+    y: z F_x)."""
+    w = World(VSCENES / "dam_plate_3d.ini", threads=threads)
+    w.run_until(w.number("simulation.end_time"))
+    rho0, k = w.number("fluid.density"), w.number("fluid.stiffness")
+    H = w.stats().total_mass / (rho0 * WIDTH * CHANNEL)
+    eps = rho0 * G * H / k
+    f, t = w.body_wrench(1)
+    n = w.fluid_count
+    w.close()
+    foot = t[2] - (PLATE_FOOT[0] * f[1] - PLATE_FOOT[1] * f[0])
+    return dict(ratio=f[0] / (rho0 * G * H * H / 2 * CHANNEL *
+                              (1 - 2 * eps / 3)),
+                centre=(-foot / f[0]) / (H / 3 * (1 - 7 * eps / 12)),
+                across=(t[1] / f[0]) / (CHANNEL / 2), n=n)
+
+
 def case(out, quick: bool, threads: int = 0) -> Section:
     spacings = SPACINGS_QUICK if quick else SPACINGS
     box = {dx: buoyancy(dx, threads) for dx in spacings}
     dam = {dx: plate(dx, threads) for dx in spacings}
+    dam3 = None if quick else plate_3d(threads)
     fine = spacings[-1]
     box11 = buoyancy(fine, threads, ["simulation.smoothing_ratio=1.1"])
     dam11 = plate(fine, threads, ["simulation.smoothing_ratio=1.1"])
@@ -118,6 +143,22 @@ def case(out, quick: bool, threads: int = 0) -> Section:
         Result("forces", "box sideways force / lift (extra)",
                box[fine]["side"], "symmetry: 0", None, "{:.2g}"),
     ]
+    if dam3:
+        results += [
+            Result("forces", "3-D plate push / hand, 5 mm (extra)",
+                   dam3["ratio"], f"2-D: {dam[0.005]['ratio']:.4f}", None),
+            Result("forces", "3-D plate pressure centre / hand, 5 mm "
+                   "(extra)", dam3["centre"],
+                   f"across / (W/2) {dam3['across']:.4f}", None),
+        ]
+    text_3d = "" if not dam3 else f"""
+In 3-D (`tests/validation/scenes/dam_plate_3d.ini`: the plate across a
+channel W = {CHANNEL:g} m wide, {dam3['n']} fluid particles at 5 mm) the
+push is {dam3['ratio']:.4f} of its hand figure (times W) and the centre
+of pressure {dam3['centre']:.4f} of its height; across the channel it
+sits at {dam3['across']:.4f} of the middle W/2, from the moment about y
+(z F_x): the torque's other components, which 2-D does not have.
+"""
     rows = "\n".join(
         f"| {dx * 1e3:g} | {box[dx]['ratio']:.4f} | {dam[dx]['ratio']:.4f} "
         f"| {dam[dx]['centre']:.4f} |" for dx in spacings)
@@ -159,6 +200,6 @@ symmetric about the box, and only the settled packing breaks the
 symmetry. The full run judges the finest spacing, 2.5 mm, against 2 %
 (the hydrostatic case's tolerance: these forces integrate that
 pressure); the quick run reports its figures.
-"""
+{text_3d}"""
     return Section("6. Forces on solids", results, text,
                    ["forces_convergence.png"])
