@@ -371,8 +371,9 @@ static const char *last_line(char *text)
     return text + n;
 }
 
-/* With obstacles, stats.csv ends with the force on each of them, the
-** library's sph_world_body_force in the state of the row's step (here
+/* With obstacles, stats.csv ends with the force on each of them and its
+** torque, the library's sph_world_body_force in the state of the row's
+** step (here
 ** after the block has landed on the upper slab, 0.16 s in). */
 static void test_cli_obstacle_forces(void **state)
 {
@@ -380,7 +381,7 @@ static void test_cli_obstacle_forces(void **state)
     const char *sets[] = {"output.frame_interval=0"};
     sph_world_def def = sph_default_world_def();
     sph_world *w = NULL;
-    double f1[3], f2[3], c[6];
+    double f1[6], f2[6], c[12];
     int n;
     (void)state;
     snprintf(args, sizeof args,
@@ -391,13 +392,16 @@ static void test_cli_obstacle_forces(void **state)
     assert_non_null(csv);
     assert_non_null(strstr(csv, ",solver_error,obstacle_1_force_x,"
                                 "obstacle_1_force_y,obstacle_1_force_z,"
-                                "obstacle_2_force_x,obstacle_2_force_y,"
-                                "obstacle_2_force_z\n"));
+                                "obstacle_1_torque_x,obstacle_1_torque_y,"
+                                "obstacle_1_torque_z,obstacle_2_force_x,"
+                                "obstacle_2_force_y,obstacle_2_force_z,"
+                                "obstacle_2_torque_x,obstacle_2_torque_y,"
+                                "obstacle_2_torque_z\n"));
     row = csv + (last_line(csv) - csv);
-    for (n = 0; n < 6; n++) { /* the row's last six numbers */
+    for (n = 0; n < 12; n++) { /* the row's last twelve numbers */
         char *comma = strrchr(row, ',');
         assert_non_null(comma);
-        c[5 - n] = strtod(comma + 1, NULL);
+        c[11 - n] = strtod(comma + 1, NULL);
         *comma = '\0';
     }
     def.scene_path = "scenes/slabs_2d.ini";
@@ -406,14 +410,14 @@ static void test_cli_obstacle_forces(void **state)
     assert_int_equal(sph_world_create(&def, &w), SPH_OK);
     for (n = 0; n < 1000; n++)
         assert_int_equal(sph_world_step(w), SPH_OK);
-    sph_world_body_force(w, 1, f1, NULL);
-    sph_world_body_force(w, 2, f2, NULL);
-    print_message("upper slab %.6g %.6g N/m, lower %.6g %.6g\n", c[0], c[1],
-                  c[3], c[4]);
+    sph_world_body_force(w, 1, f1, f1 + 3);
+    sph_world_body_force(w, 2, f2, f2 + 3);
+    print_message("upper slab %.6g %.6g N/m, %.6g N m/m; lower %.6g %.6g\n",
+                  c[0], c[1], c[5], c[6], c[7]);
     assert_true(c[1] < -1.0); /* pushed down by the landed block */
-    for (n = 0; n < 3; n++) {
+    for (n = 0; n < 6; n++) {
         assert_near(c[n], f1[n], 1e-11 * fabs(f1[n]) + 1e-300);
-        assert_near(c[3 + n], f2[n], 1e-11 * fabs(f2[n]) + 1e-300);
+        assert_near(c[6 + n], f2[n], 1e-11 * fabs(f2[n]) + 1e-300);
     }
     sph_world_destroy(w);
     free(csv);

@@ -9,7 +9,8 @@ column of every run (the report's chapter 5 studies).
 Writes DIR/sweep.csv (value, then the statistics of every row) and
 DIR/sweep_COLUMN.png; a run that becomes unstable is kept up to that step
 and marked in the CSV. A scene with obstacles adds the columns
-obstacle_K_force_x, _y, _z (the fluid's force on obstacle K, as the sph
+obstacle_K_force_x, _y, _z and obstacle_K_torque_x, _y, _z (the fluid's
+force on obstacle K and its torque about the origin, as the sph
 command's stats.csv has them), which --column can plot.
 """
 
@@ -27,16 +28,18 @@ COLUMNS = [name for name, _ in Stats._fields_
 
 
 def obstacle_columns(obstacles: int) -> list[str]:
-    return [f"obstacle_{k}_force_{a}" for k in range(1, obstacles + 1)
-            for a in "xyz"]
+    return [f"obstacle_{k}_{q}_{a}" for k in range(1, obstacles + 1)
+            for q in ("force", "torque") for a in "xyz"]
 
 
 def row(w) -> dict:
-    """A world's statistics and the force on each of its obstacles."""
+    """A world's statistics and the force and torque on each of its
+    obstacles (stats.csv's columns)."""
     r = w.stats().as_dict()
     for k in range(1, w.body_count):
-        for a, f in zip("xyz", w.body_force(k)):
-            r[f"obstacle_{k}_force_{a}"] = float(f)
+        for q, v in zip(("force", "torque"), w.body_wrench(k)):
+            for a, x in zip("xyz", v):
+                r[f"obstacle_{k}_{q}_{a}"] = float(x)
     return r
 
 
@@ -121,7 +124,8 @@ def main(argv=None) -> int:
     ap.add_argument("--values", required=True, help="comma-separated values")
     ap.add_argument("--column", default="avg_density_error",
                     help=f"one of {', '.join(COLUMNS)}, or with obstacles "
-                    "obstacle_K_force_x, _y, _z")
+                    "obstacle_K_force_x, _y, _z, obstacle_K_torque_x, _y, "
+                    "_z")
     ap.add_argument("--set", action="append", default=[], dest="sets",
                     metavar="SECTION.KEY=VALUE")
     g = ap.add_mutually_exclusive_group()

@@ -12,8 +12,8 @@ from sph_bridge.sweep import COLUMNS, main, sweep
 
 
 def test_obstacle_force_columns(slab_tank, tmp_path):
-    """The slab's force columns hold World.body_force of each row's state,
-    and --column plots one of them."""
+    """The slab's force and torque columns hold World.body_wrench of each
+    row's state, and --column plots one of them."""
     values = ["1e-3", "1e-2"]
     results, files = sweep(slab_tank, "fluid.viscosity", values,
                            column="obstacle_1_force_y", steps=40, every=20,
@@ -23,17 +23,19 @@ def test_obstacle_force_columns(slab_tank, tmp_path):
     with open(csv_path) as f:
         rows = list(csv.DictReader(f))
     assert list(rows[0])[2:] == COLUMNS + [
-        "obstacle_1_force_x", "obstacle_1_force_y", "obstacle_1_force_z"]
+        "obstacle_1_force_x", "obstacle_1_force_y", "obstacle_1_force_z",
+        "obstacle_1_torque_x", "obstacle_1_torque_y", "obstacle_1_torque_z"]
     assert len(rows) == 2 * 3                # steps 0, 20, 40 per value
     for v in values:
         with World(slab_tank, overrides=[f"fluid.viscosity={v}"]) as w:
             w.step(40)
-            f = w.body_force(1)
+            f, t = w.body_wrench(1)
         last = [r for r in rows if r["fluid.viscosity"] == v][-1]
         assert int(last["step"]) == 40
-        np.testing.assert_allclose(
-            [float(last[f"obstacle_1_force_{a}"]) for a in "xyz"], f,
-            rtol=1e-15, atol=0)
+        for q, want in (("force", f), ("torque", t)):
+            np.testing.assert_allclose(
+                [float(last[f"obstacle_1_{q}_{a}"]) for a in "xyz"], want,
+                rtol=1e-15, atol=0)
         assert f[1] < 0                      # the water presses it down
 
 

@@ -23,7 +23,9 @@ int stats_csv_open(stats_csv *c, const char *dir, const sph_world *w)
                   "solver_iterations,solver_error");
     for (k = 1; k <= c->obstacles; k++)
         fprintf(c->f, ",obstacle_%d_force_x,obstacle_%d_force_y,"
-                      "obstacle_%d_force_z", k, k, k);
+                      "obstacle_%d_force_z,obstacle_%d_torque_x,"
+                      "obstacle_%d_torque_y,obstacle_%d_torque_z",
+                k, k, k, k, k, k);
     fputc('\n', c->f);
     return !ferror(c->f);
 }
@@ -45,10 +47,11 @@ int stats_csv_row(stats_csv *c, sph_world *w)
             s.momentum[1], s.momentum[2], s.wall_force[0], s.wall_force[1],
             s.wall_force[2], (long long)s.solver_iterations, s.solver_error);
     for (k = 1; k <= c->obstacles; k++) {
-        double f[3];
-        if (sph_world_body_force(w, k, f, NULL) != SPH_OK)
+        double f[3], t[3];
+        if (sph_world_body_force(w, k, f, t) != SPH_OK)
             return 0;
-        fprintf(c->f, ",%.12g,%.12g,%.12g", f[0], f[1], f[2]);
+        fprintf(c->f, ",%.12g,%.12g,%.12g,%.12g,%.12g,%.12g", f[0], f[1],
+                f[2], t[0], t[1], t[2]);
     }
     fputc('\n', c->f);
     return !ferror(c->f);

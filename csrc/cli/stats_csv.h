@@ -12,14 +12,15 @@
 
 typedef struct stats_csv {
     FILE *f;
-    int32_t obstacles; /* columns of the force on each obstacle */
+    int32_t obstacles; /* columns of the force and torque on each */
     char path[1024];
     char part[1040];
 } stats_csv;
 
 /* Creates dir/stats.csv.part with the header row, which ends with the
-** force on each of w's obstacles (sph_world_body_force, in the state of
-** the row's time); 0 on failure. */
+** force on each of w's obstacles and its torque about the origin
+** (sph_world_body_force, in the state of the row's time); 0 on
+** failure. */
 int stats_csv_open(stats_csv *c, const char *dir, const sph_world *w);
 /* Appends the world's current statistics; 0 on a write error. */
 int stats_csv_row(stats_csv *c, sph_world *w);
