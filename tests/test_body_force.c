@@ -14,19 +14,6 @@
 ** block (scenes/slabs_2d.ini, which the next tests step). */
 #define SLABS "scenes/slabs_2d.ini"
 
-static sph_world *open_scene(const char *path, const char *const *sets,
-                             int count, int threads)
-{
-    sph_world_def def = sph_default_world_def();
-    sph_world *w = NULL;
-    def.scene_path = path;
-    def.overrides = sets;
-    def.override_count = count;
-    def.threads = threads;
-    assert_int_equal(sph_world_create(&def, &w), SPH_OK);
-    return w;
-}
-
 static void test_calls(void **state)
 {
     sph_world *w = open_scene(SLABS, NULL, 0, 1);

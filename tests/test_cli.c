@@ -53,6 +53,20 @@ static char *slurp_out(const char *rel, size_t *len)
     return slurp(path, len);
 }
 
+/* The stats.csv of `args` (a scene and options) run for `steps` steps
+** without frames into g_tmp/dir. */
+static char *stats_of(const char *args, int steps, const char *dir)
+{
+    char line[1200], *csv;
+    snprintf(line, sizeof line, "%s --steps %d --quiet --set "
+             "output.frame_interval=0 --out %s/%s", args, steps, g_tmp, dir);
+    assert_int_equal(run(line), 0);
+    snprintf(line, sizeof line, "%s/stats.csv", dir);
+    csv = slurp_out(line, NULL);
+    assert_non_null(csv);
+    return csv;
+}
+
 static int contains(const char *file, const char *text)
 {
     char *s = slurp_out(file, NULL);
@@ -288,15 +302,10 @@ static void test_cli_thread_identity(void **state)
 ** dam_break_2d.ini's 0.4 dx / c = 2.3e-5 s. */
 static void test_cli_iisph_scene(void **state)
 {
-    char args[600], *csv, *line, *save = NULL;
+    char *csv, *line, *save = NULL;
     int rows = 0;
     (void)state;
-    snprintf(args, sizeof args,
-             "scenes/dam_break_2d_iisph.ini --steps 40 --quiet "
-             "--set output.frame_interval=0 --out %s/iisph", g_tmp);
-    assert_int_equal(run(args), 0);
-    csv = slurp_out("iisph/stats.csv", NULL);
-    assert_non_null(csv);
+    csv = stats_of("scenes/dam_break_2d_iisph.ini", 40, "iisph");
     line = strtok_r(csv, "\n", &save);
     assert_non_null(strstr(line, ",solver_iterations,solver_error"));
     while ((line = strtok_r(NULL, "\n", &save)) != NULL) {
@@ -377,19 +386,12 @@ static const char *last_line(char *text)
 ** after the block has landed on the upper slab, 0.16 s in). */
 static void test_cli_obstacle_forces(void **state)
 {
-    char args[600], *csv, *row;
     const char *sets[] = {"output.frame_interval=0"};
-    sph_world_def def = sph_default_world_def();
-    sph_world *w = NULL;
+    char *csv = stats_of("scenes/slabs_2d.ini", 1000, "forces"), *row;
+    sph_world *w;
     double f1[6], f2[6], c[12];
     int n;
     (void)state;
-    snprintf(args, sizeof args,
-             "scenes/slabs_2d.ini --steps 1000 --quiet --set "
-             "output.frame_interval=0 --out %s/forces", g_tmp);
-    assert_int_equal(run(args), 0);
-    csv = slurp_out("forces/stats.csv", NULL);
-    assert_non_null(csv);
     assert_non_null(strstr(csv, ",solver_error,obstacle_1_force_x,"
                                 "obstacle_1_force_y,obstacle_1_force_z,"
                                 "obstacle_1_torque_x,obstacle_1_torque_y,"
@@ -404,10 +406,7 @@ static void test_cli_obstacle_forces(void **state)
         c[11 - n] = strtod(comma + 1, NULL);
         *comma = '\0';
     }
-    def.scene_path = "scenes/slabs_2d.ini";
-    def.overrides = sets;
-    def.override_count = 1;
-    assert_int_equal(sph_world_create(&def, &w), SPH_OK);
+    w = open_scene("scenes/slabs_2d.ini", sets, 1, 0);
     for (n = 0; n < 1000; n++)
         assert_int_equal(sph_world_step(w), SPH_OK);
     sph_world_body_force(w, 1, f1, f1 + 3);

@@ -35,16 +35,17 @@
      (8.0 + 4.0 * (2.0 - 1.41421356237309505) * (2.0 - 1.41421356237309505) * \
       (2.0 - 1.41421356237309505)))
 
-/* Creates a world from scene text with overrides; fails the test unless it
-** succeeds. */
-static inline sph_world *make_world(const char *text, const char *const *sets,
-                                    int count, int threads)
+/* Creates a world from scene text (NULL: the file at path) with
+** overrides; fails the test unless it succeeds. */
+static inline sph_world *create_world(const char *text, const char *path,
+                                      const char *const *sets, int count,
+                                      int threads)
 {
     sph_world_def def = sph_default_world_def();
     sph_world *w = NULL;
     int32_t rc;
     def.scene_text = text;
-    def.scene_path = "test.ini";
+    def.scene_path = path;
     def.overrides = sets;
     def.override_count = count;
     def.threads = threads;
@@ -56,6 +57,20 @@ static inline sph_world *make_world(const char *text, const char *const *sets,
         fail();
     }
     return w;
+}
+
+/* A world of scene text, named test.ini in messages. */
+static inline sph_world *make_world(const char *text, const char *const *sets,
+                                    int count, int threads)
+{
+    return create_world(text, "test.ini", sets, count, threads);
+}
+
+/* A world of the scene file at path. */
+static inline sph_world *open_scene(const char *path, const char *const *sets,
+                                    int count, int threads)
+{
+    return create_world(NULL, path, sets, count, threads);
 }
 
 /* A whole file in a new NUL-terminated buffer (*len its bytes, if len);
