@@ -1,9 +1,10 @@
 /*
 ** body_force.c - the force of the fluid on each solid body (sph.h): the
 ** container's walls and each obstacle, from the current state. The pair
-** sum is wcsph's (sph__body_force); here the bodies' particle ranges and
-** the checks of the public call.
+** sum is wcsph's (sph__body_force), the motion boundary.c's; here the
+** bodies' particle ranges and the checks of the public calls.
 */
+#include "boundary.h"
 #include "wcsph.h"
 
 int32_t sph_world_body_count(const sph_world *w)
@@ -13,24 +14,46 @@ int32_t sph_world_body_count(const sph_world *w)
                : 0;
 }
 
-int32_t sph_world_body_force(sph_world *w, int32_t body, double force[3],
-                             double torque[3])
+/* The checks both calls share: a usable world, an output, a body. */
+static int32_t check_body(sph_world *w, int32_t body, const double *out,
+                          const char *fn, const char *what)
 {
-    double spare[3];
     if (!w)
         return SPH_ERROR_ARGUMENT;
     if (w->status != SPH_OK && w->status != SPH_ERROR_UNSTABLE)
         return SPH_ERROR_STATE;
-    if (!force)
-        return sph__world_fail(w, SPH_ERROR_ARGUMENT,
-                               "sph_world_body_force: force is NULL");
+    if (!out)
+        return sph__world_fail(w, SPH_ERROR_ARGUMENT, "%s: %s is NULL", fn,
+                               what);
     if (body < 0 || body >= w->nbodies)
         return sph__world_fail(w, SPH_ERROR_ARGUMENT,
-                               "sph_world_body_force: body %d is not one of "
-                               "the world's %d (0 the container, 1 to %d "
-                               "its obstacles)",
-                               body, w->nbodies, w->nbodies - 1);
+                               "%s: body %d is not one of the world's %d (0 "
+                               "the container, 1 to %d its obstacles)",
+                               fn, body, w->nbodies, w->nbodies - 1);
+    return SPH_OK;
+}
+
+int32_t sph_world_body_force(sph_world *w, int32_t body, double force[3],
+                             double torque[3])
+{
+    double spare[3];
+    int32_t rc = check_body(w, body, force, "sph_world_body_force", "force");
+    if (rc != SPH_OK)
+        return rc;
     sph__body_force(w, w->body_start[body], w->body_start[body + 1], force,
                     torque ? torque : spare);
+    return SPH_OK;
+}
+
+int32_t sph_world_body_velocity(sph_world *w, int32_t body,
+                                double velocity[3])
+{
+    int32_t rc = check_body(w, body, velocity, "sph_world_body_velocity",
+                            "velocity");
+    if (rc != SPH_OK)
+        return rc;
+    sph__body_velocity(w, body, w->time, velocity);
+    if (w->p.dim == 2)
+        velocity[2] = 0.0;
     return SPH_OK;
 }

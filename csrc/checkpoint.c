@@ -83,12 +83,21 @@ static uint64_t fingerprint(const sph_params *p)
     return fnv(FNV_START, v, (size_t)k * sizeof *v);
 }
 
+/* The walls and obstacles: where they are, or, while obstacles move,
+** where they started and how they move (boundary.c places them from
+** that and the time). */
 static uint64_t boundary_hash(const sph_world *w)
 {
     uint64_t h = FNV_START;
-    int32_t a;
+    int32_t a, k;
     for (a = 0; a < w->p.dim; a++)
-        h = fnv(h, w->bx[a], (size_t)w->nb * sizeof(sph_real));
+        h = fnv(h, w->b0x[a] ? w->b0x[a] : w->bx[a],
+                (size_t)w->nb * sizeof(sph_real));
+    for (k = 0; w->b0x[0] && k < w->scene.obstacle_count; k++) {
+        const sph_scene_box *o = &w->scene.obstacles[k];
+        h = fnv(h, o->velocity, sizeof o->velocity);
+        h = fnv(h, &o->move_until, sizeof o->move_until);
+    }
     return h;
 }
 

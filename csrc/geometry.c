@@ -75,7 +75,9 @@ static int inside_obstacle(const sph_scene *s, const double *p)
     return 0;
 }
 
-/* The nearest face of box b to the point p inside it. */
+/* The nearest face of box b to the point p inside it. A box that spans a
+** periodic axis whole has no faces along it (a lid over a periodic
+** channel faces the fluid with its underside only). */
 static void nearest_face(const sph_scene *s, const sph_scene_box *b,
                          const double *p, int32_t *axis, int *sign,
                          double *face)
@@ -83,6 +85,10 @@ static void nearest_face(const sph_scene *s, const sph_scene_box *b,
     double best = HUGE_VAL;
     int32_t a;
     for (a = 0; a < s->dimension; a++) {
+        double len = s->container_max[a] - s->container_min[a];
+        if (s->periodic[a] &&
+            b->max[a] - b->min[a] >= len * (1.0 - 1e-9))
+            continue;
         if (p[a] - b->min[a] < best) {
             best = p[a] - b->min[a];
             *axis = a, *sign = -1, *face = b->min[a];

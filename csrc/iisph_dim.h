@@ -13,7 +13,9 @@
 **             - gamma_w (p_i/rho_i^2) gb_i,  gb_i = sum_b rho0 V_b grad W_ib.
 ** The density the continuity equation predicts after a step dt with
 ** v = v* + dt a^p (the continuity equation, as Ihmsen et al. 2014 use it):
-**     rho_i(t + dt) = rho_i + dt [m sum_j v_ij.grad W_ij + v_i.gb_i].
+**     rho_i(t + dt) = rho_i + dt [m sum_j v_ij.grad W_ij + v_i.gb_i],
+** a moving obstacle's particles taking v_i - v_b for v_i in the last
+** term (v_ib; gb_i itself is over the boundary as it is now).
 ** Setting it to rho0 gives the linear system (A p)_i = s_i with
 **     (A p)_i = dt^2 [m sum_j (a^p_i - a^p_j).grad W_ij + a^p_i.gb_i],
 **     s_i = rho0 - rho*_i,  rho*_i the prediction with v*,
@@ -181,6 +183,7 @@ SPH_CLONES static void PNAME(iisph_prepare_block)(sph_world *w,
     const double G = p->alpha / p->h, m = p->mass, rho0 = p->rho0;
     const double gw = p->wall_pressure;
     const int32_t n = w->n;
+    const int moving = w->bv[0] != NULL; /* an obstacle moves */
     PAIR_LOCALS;
     sph_segment fs[SPH_MAX_SEGMENTS], bs[SPH_MAX_SEGMENTS];
     int32_t nfs = 0, nbs = 0, cell = -1, i, s, j;
@@ -192,7 +195,7 @@ SPH_CLONES static void PNAME(iisph_prepare_block)(sph_world *w,
         const int64_t k0 = w->pair_start[i], k1 = w->pair_start[i + 1];
         double rho = w->rho[i], gf[3] = {0, 0, 0}, b[3], sq = 0, div = 0;
         double gm2 = 0, rho_star, pr;
-        sph_real bgx = 0, bgy = 0, bgz = 0, bdiv = 0;
+        sph_real bgx = 0, bgy = 0, bgz = 0, bdiv = 0, bmov = 0;
         int32_t a, c = sph__grid_cell(g, x, i);
         int64_t k;
         if (c != cell) {
@@ -226,12 +229,13 @@ SPH_CLONES static void PNAME(iisph_prepare_block)(sph_world *w,
             const sph_real py = x[1][i] - bs[s].shift[1];
             const sph_real pz = DIM == 3 ? x[2][i] - bs[s].shift[2] : 0;
             const sph_real *restrict x0 = bx[0], *restrict x1 = bx[1];
+            const sph_real *restrict u0 = w->bv[0], *restrict u1 = w->bv[1];
 #if DIM == 3
-            const sph_real *restrict x2 = bx[2];
+            const sph_real *restrict x2 = bx[2], *restrict u2 = w->bv[2];
 #endif
             const int32_t e = bs[s].end;
             (void)pz;
-            SPH_SIMD(reduction(+ : bgx, bgy, bgz, bdiv))
+            SPH_SIMD(reduction(+ : bgx, bgy, bgz, bdiv, bmov))
             for (j = bs[s].begin; j < e; j++) {
                 sph_real dx = px - x0[j], dy = py - x1[j];
 #if DIM == 3
@@ -248,11 +252,16 @@ SPH_CLONES static void PNAME(iisph_prepare_block)(sph_world *w,
 #if DIM == 3
                 bgz += f * dz;
                 bdiv += f * (vx * dx + vy * dy + vz * dz);
+                if (moving)
+                    bmov += f * (u0[j] * dx + u1[j] * dy + u2[j] * dz);
 #else
                 bdiv += f * (vx * dx + vy * dy);
+                if (moving)
+                    bmov += f * (u0[j] * dx + u1[j] * dy);
 #endif
             }
         }
+        bdiv -= bmov; /* v*_i - v_b: a moving wall's share */
         b[0] = rho0 * G * (double)bgx;
         b[1] = rho0 * G * (double)bgy;
         b[2] = rho0 * G * (double)bgz;

@@ -150,6 +150,14 @@ static const key_spec KEYS[] = {
      BOX(min)},
     {"obstacle", "max", KT_VECTOR, NULL, 0, 0, 0, 0, "inside the walls", "m",
      "Upper corner of the box (at least one spacing thick).", BOX(max)},
+    {"obstacle", "velocity", KT_VECTOR, "0 0 0", 0, 0, 0, 0, "any", "m/s",
+     "Velocity at which the box translates from t = 0 to move_until, a "
+     "prescribed motion the fluid does not change; it then stays put.",
+     BOX(velocity)},
+    {"obstacle", "move_until", KT_NUMBER, "0", 0, INF, 0, 0, ">= 0", "s",
+     "Time at which the box stops; needed with a velocity. The moved box "
+     "must stay inside the walls (on periodic axes it wraps).",
+     BOX(move_until)},
 
     {"output", "frame_interval", KT_NUMBER, "0.02", 0, INF, 0, 0, ">= 0", "s",
      "Simulated time between VTK frames; 0 = first and last frame only.",
@@ -564,6 +572,38 @@ static int boxes_overlap(const sph_scene_box *p, const sph_scene_box *q,
     return 1;
 }
 
+/* A moving obstacle: its velocity needs a stop time, and the box where it
+** stops (the path between is then inside too, both boxes being) must stay
+** inside the walls, except along periodic axes, where it wraps. */
+static int32_t check_motion(const sph_scene *s, const sph_scene_box *b,
+                            const double *lo, const double *hi,
+                            sph_error *err)
+{
+    int32_t a, moves = 0;
+    double tol = GEO_EPS * s->spacing;
+    for (a = 0; a < s->dimension; a++)
+        moves |= b->velocity[a] != 0.0;
+    if (moves && !(b->move_until > 0.0))
+        return sph__fail(err, SPH_ERROR_MISSING,
+                         "%s: obstacle.move_until: needed with "
+                         "obstacle.velocity (the time at which the box "
+                         "stops)", b->where);
+    for (a = 0; moves && a < s->dimension; a++) {
+        double d = b->velocity[a] * b->move_until;
+        if (s->periodic[a])
+            continue;
+        if (!isfinite(d) || b->min[a] + d < lo[a] - tol ||
+            b->max[a] + d > hi[a] + tol)
+            return sph__fail(err, SPH_ERROR_RANGE,
+                             "%s: obstacle.move_until: at t = %g s the box "
+                             "has moved to [%g, %g] along %c, outside the "
+                             "container's walls [%g, %g]", b->where,
+                             b->move_until, b->min[a] + d, b->max[a] + d,
+                             AXIS[a], lo[a], hi[a]);
+    }
+    return SPH_OK;
+}
+
 static int32_t cross_check(const sph_scene *s, const char *container_where,
                            sph_error *err)
 {
@@ -625,6 +665,8 @@ static int32_t cross_check(const sph_scene *s, const char *container_where,
     for (i = 0; i < s->obstacle_count; i++) {
         int32_t rc = check_box(s, &s->obstacles[i], "obstacle", outer_lo,
                                outer_hi, "the container's walls", err);
+        if (rc == SPH_OK)
+            rc = check_motion(s, &s->obstacles[i], outer_lo, outer_hi, err);
         if (rc != SPH_OK)
             return rc;
     }

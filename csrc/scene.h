@@ -17,7 +17,9 @@ enum { SPH_WALL_MIRRORED = 0, SPH_WALL_CONSERVATIVE = 1, SPH_WALL_DYNAMIC = 2 };
 
 typedef struct sph_scene_box {
     double min[3], max[3];  /* m */
-    double velocity[3];     /* m/s, fluid blocks only */
+    double velocity[3];     /* m/s: a fluid block's initial velocity, an
+                               obstacle's while it moves */
+    double move_until;      /* s: an obstacle moves over [0, move_until) */
     char where[SPH_WHERE_SIZE]; /* location of the section, for messages */
 } sph_scene_box;
 

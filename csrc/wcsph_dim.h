@@ -232,11 +232,13 @@ static void NAME(density)(sph_world *w)
 }
 
 /* Accelerations of the fluid particles of block blk, with its partials;
-** dynamic: the boundary particles' own pressure term (bpterm) is added,
-** a constant in each caller below, so the other walls' loop loads
+** dynamic: the boundary particles' own pressure term (bpterm) is added;
+** moving: the no-slip term takes the wall's velocity, v_i - v_b (bv).
+** Both are constants in each caller below, so fixed walls' loops load
 ** nothing more. */
 static SPH_ALWAYS_INLINE void NAME(force_body)(sph_world *w, int32_t blk,
-                                                 const int dynamic)
+                                                 const int dynamic,
+                                                 const int moving)
 {
     const sph_params *p = &w->p;
     const sph_grid *g = &w->grid;
@@ -331,8 +333,10 @@ static SPH_ALWAYS_INLINE void NAME(force_body)(sph_world *w, int32_t blk,
                 const sph_real *restrict n0 = w->bn[0], *restrict n1 = w->bn[1];
                 const sph_real *restrict bc = w->bc, *restrict bd = w->bdepth;
                 const sph_real *restrict bpt = w->bpterm; /* dynamic */
+                const sph_real *restrict u0 = w->bv[0], *restrict u1 = w->bv[1];
 #if DIM == 3
                 const sph_real *restrict x2 = bx[2], *restrict n2 = w->bn[2];
+                const sph_real *restrict u2 = w->bv[2];
 #endif
                 const int32_t e = bs[s].end;
                 /* mirrored pressure p_b = p_i (report 3.3) with boundary
@@ -361,10 +365,13 @@ static SPH_ALWAYS_INLINE void NAME(force_body)(sph_world *w, int32_t blk,
                     r = SPH_SQRT(r2);
                     ds = sph_pair_dshape(r * inv_h);
 #if DIM == 3
-                    dv = vx * dx + vy * dy + vz * dz;
+                    dv = moving ? (vx - u0[j]) * dx + (vy - u1[j]) * dy +
+                                      (vz - u2[j]) * dz
+                                : vx * dx + vy * dy + vz * dz;
                     di = n0[j] * px + n1[j] * py + n2[j] * pz - bc[j];
 #else
-                    dv = vx * dx + vy * dy;
+                    dv = moving ? (vx - u0[j]) * dx + (vy - u1[j]) * dy
+                                : vx * dx + vy * dy;
                     di = n0[j] * px + n1[j] * py - bc[j];
 #endif
                     f = sph_wall_pair(ds, r, r2 + eps, di, bd[j], bvol[j],
@@ -455,7 +462,7 @@ static void NAME(body_force)(const sph_world *w, int64_t lo, int64_t hi,
                 for (a = 0; a < DIM; a++) {
                     d[a] = x[a][i] - pb[a];
                     r2 += d[a] * d[a];
-                    dv += v[a][i] * d[a];
+                    dv += (w->bv[0] ? v[a][i] - w->bv[a][b] : v[a][i]) * d[a];
                     di += nrm[a] * d[a];
                 }
                 if (!(r2 > 0 && r2 < four_h2))
@@ -489,24 +496,35 @@ static void NAME(body_force)(const sph_world *w, int64_t lo, int64_t hi,
 
 SPH_CLONES static void NAME(force_block)(sph_world *w, int32_t blk)
 {
-    NAME(force_body)(w, blk, 0);
+    NAME(force_body)(w, blk, 0, 0);
 }
 
 SPH_CLONES static void NAME(force_block_dynamic)(sph_world *w, int32_t blk)
 {
-    NAME(force_body)(w, blk, 1);
+    NAME(force_body)(w, blk, 1, 0);
 }
 
+SPH_CLONES static void NAME(force_block_moving)(sph_world *w, int32_t blk)
+{
+    NAME(force_body)(w, blk, 0, 1);
+}
+
+SPH_CLONES static void NAME(force_block_dynamic_moving)(sph_world *w,
+                                                        int32_t blk)
+{
+    NAME(force_body)(w, blk, 1, 1);
+}
+
+/* The pass, its wall model and motion chosen once per step. */
 static void NAME(forces)(sph_world *w)
 {
+    void (*block)(sph_world *, int32_t) =
+        w->bv[0] ? (w->p.dynamic_wall ? NAME(force_block_dynamic_moving)
+                                      : NAME(force_block_moving))
+                 : (w->p.dynamic_wall ? NAME(force_block_dynamic)
+                                      : NAME(force_block));
     int32_t blk, nblocks = w->nblocks;
-    if (w->p.dynamic_wall) {
-        SPH_OMP(parallel for num_threads(w->threads) schedule(static))
-        for (blk = 0; blk < nblocks; blk++)
-            NAME(force_block_dynamic)(w, blk);
-    } else {
-        SPH_OMP(parallel for num_threads(w->threads) schedule(static))
-        for (blk = 0; blk < nblocks; blk++)
-            NAME(force_block)(w, blk);
-    }
+    SPH_OMP(parallel for num_threads(w->threads) schedule(static))
+    for (blk = 0; blk < nblocks; blk++)
+        block(w, blk);
 }

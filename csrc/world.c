@@ -17,6 +17,7 @@
 #define _POSIX_C_SOURCE 200809L
 
 #include "world.h"
+#include "boundary.h"
 #include "geometry.h"
 #include "integrate.h"
 #include "kernel.h"
@@ -353,41 +354,9 @@ static void bin_fluid(sph_world *w)
     w->id_next = t;
 }
 
-/* Bins the boundary once and computes its volumes. */
-static int bin_boundary(sph_world *w)
-{
-    const int32_t nb = w->nb, dim = w->p.dim;
-    sph_real *tmp, *arrays[8];
-    int32_t i, a, count = 0;
-    sph__grid_keys(&w->grid, nb, (const sph_real *const *)w->bx, w->key,
-                   w->threads);
-    sph__grid_sort(&w->grid, nb, w->key, w->bcell_start, w->order);
-    tmp = (sph_real *)sph__calloc(&w->alloc, (size_t)(nb > 0 ? nb : 1),
-                                  sizeof(sph_real));
-    if (!tmp)
-        return 0;
-    for (a = 0; a < dim; a++) {
-        arrays[count++] = w->bx[a];
-        arrays[count++] = w->bn[a];
-    }
-    arrays[count++] = w->bc;
-    arrays[count++] = w->bdepth;
-    for (a = 0; a < count; a++) {
-        for (i = 0; i < nb; i++)
-            tmp[i] = arrays[a][w->order[i]];
-        memcpy(arrays[a], tmp, (size_t)nb * sizeof(sph_real));
-    }
-    for (i = 0; i < nb; i++)
-        w->bid[i] = w->order[i];
-    sph__free(&w->alloc, tmp);
-    sph__boundary_volumes(w);
-    if (w->p.dynamic_wall)
-        sph__boundary_rest(w);
-    return 1;
-}
-
 void sph__world_rebin(sph_world *w)
 {
+    sph__boundary_place(w);
     bin_fluid(w);
     sph__density(w);
     if (w->p.dynamic_wall)
@@ -429,7 +398,7 @@ static int32_t build(sph_world *w, const sph_world_def *def)
     }
     for (i = 0; i < nf; i++)
         w->id[i] = (int32_t)i;
-    if (!bin_boundary(w))
+    if (!sph__boundary_init(w))
         return sph__world_fail(w, SPH_ERROR_NOMEM, "out of memory");
     sph__world_rebin(w);
     /* dt = 0: a measuring pass (a is all zero here), for the initial
@@ -509,6 +478,9 @@ void sph_world_destroy(sph_world *w)
         sph__free(&alloc, w->a[a]);
         sph__free(&alloc, w->bx[a]);
         sph__free(&alloc, w->bn[a]);
+        sph__free(&alloc, w->bv[a]);
+        sph__free(&alloc, w->b0x[a]);
+        sph__free(&alloc, w->b0n[a]);
         sph__free(&alloc, w->ap[a]);
         sph__free(&alloc, w->gb[a]);
         sph__free(&alloc, w->pair_g[a]);
@@ -531,6 +503,9 @@ void sph_world_destroy(sph_world *w)
     sph__free(&alloc, w->bvol);
     sph__free(&alloc, w->bc);
     sph__free(&alloc, w->bdepth);
+    sph__free(&alloc, w->b0c);
+    sph__free(&alloc, w->b0depth);
+    sph__free(&alloc, w->bspare);
     sph__free(&alloc, w->bpterm);
     sph__free(&alloc, w->brest);
     sph__free(&alloc, w->brho);
@@ -615,6 +590,7 @@ int32_t sph_world_step(sph_world *w)
         sph__stats_reduce(w); /* the state reached, densities of before */
         return report_stray(w, bad);
     }
+    sph__boundary_place(w);
     bin_fluid(w);
     t3 = now_s();
     sph__density(w);
@@ -704,7 +680,10 @@ static void read_into(const sph_world *w, int32_t kind, int32_t field,
         for (i = 0; i < n; i++)
             for (a = 0; a < 3; a++)
                 put(t, ids[i], a,
-                    (a < dim && fluid) ? (double)w->v[a][i] : 0.0);
+                    a >= dim  ? 0.0
+                    : fluid   ? (double)w->v[a][i]
+                    : w->bv[0] ? (double)w->bv[a][i]
+                               : 0.0);
         break;
     case SPH_FIELD_DENSITY:
         for (i = 0; i < n; i++)
@@ -729,8 +708,10 @@ static void read_into(const sph_world *w, int32_t kind, int32_t field,
     case SPH_FIELD_SPEED:
         for (i = 0; i < n; i++) {
             double v2 = 0.0;
-            for (a = 0; fluid && a < dim; a++)
-                v2 += (double)w->v[a][i] * (double)w->v[a][i];
+            for (a = 0; a < dim && (fluid || w->bv[0]); a++) {
+                double u = fluid ? (double)w->v[a][i] : (double)w->bv[a][i];
+                v2 += u * u;
+            }
             put(t, ids[i], 0, sqrt(v2));
         }
         break;

@@ -85,9 +85,11 @@ struct sph_world {
     int32_t *key, *order;
     int32_t *cell_start;   /* ncells + 1 */
 
-    /* boundary, binned once */
+    /* boundary, binned once, or every step while an obstacle moves
+       (boundary.c) */
     int32_t nb;
     sph_real *bx[3];
+    sph_real *bv[3];       /* velocity; NULL while no body moves */
     sph_real *bvol;        /* V_b = 1 / sum_k W_bk (Akinci et al. 2012) */
     sph_real *bn[3], *bc;  /* wall face n.x = c, n into the fluid */
     sph_real *bdepth;      /* depth behind the face, c - n.x_b [m] */
@@ -98,6 +100,10 @@ struct sph_world {
     int32_t *bcell_start;
     int32_t nbodies;       /* the container's walls and each obstacle */
     int64_t *body_start;   /* nbodies + 1: body k's creation indices */
+    /* moving obstacles only (else NULL): the boundary at t = 0 in creation
+       order, which each step's placement starts from, and a spare array */
+    sph_real *b0x[3], *b0n[3], *b0c, *b0depth, *bspare;
+    double body_speed;     /* largest speed of a body now [m/s] */
 
     /* iisph only (NULL for wcsph), in the fluid's slot order */
     sph_real *press;       /* pressure, kept for the next step's start */

@@ -50,9 +50,9 @@ extern "C" {
 #endif
 
 #define SPH_VERSION_MAJOR 1
-#define SPH_VERSION_MINOR 4
+#define SPH_VERSION_MINOR 5
 #define SPH_VERSION_PATCH 0
-#define SPH_VERSION_STRING "1.4.0"
+#define SPH_VERSION_STRING "1.5.0"
 /* MAJOR * 10000 + MINOR * 100 + PATCH; compare with sph_version(). */
 #define SPH_VERSION_NUMBER \
     (SPH_VERSION_MAJOR * 10000 + SPH_VERSION_MINOR * 100 + SPH_VERSION_PATCH)
@@ -101,14 +101,15 @@ enum { SPH_FLUID = 0, SPH_BOUNDARY = 1 };
 ** (z = 0 in 2-D); scalar fields 1 double per particle. */
 enum {
     SPH_FIELD_POSITION = 0, /* m */
-    SPH_FIELD_VELOCITY = 1, /* m/s; 0 for boundary particles */
+    SPH_FIELD_VELOCITY = 1, /* m/s; boundary: its body's (0 unless an
+                               obstacle moves) */
     SPH_FIELD_DENSITY = 2,  /* kg/m^3; boundary: rest density, or its own
                                with fluid.boundary_pressure = dynamic */
     SPH_FIELD_PRESSURE = 3, /* Pa, from the state equation (wcsph) or the
                                last step's solve (iisph); boundary: 0, or
                                its own with dynamic walls */
     SPH_FIELD_VOLUME = 4,   /* m^d; fluid m/rho, boundary V_b (Akinci 2012) */
-    SPH_FIELD_SPEED = 5,    /* |v| [m/s]; 0 for boundary particles */
+    SPH_FIELD_SPEED = 5,    /* |v| [m/s]; boundary: its body's */
     SPH_FIELD_COUNT_
 };
 
@@ -261,6 +262,15 @@ SPH_API int32_t sph_world_body_count(const sph_world *w);
 */
 SPH_API int32_t sph_world_body_force(sph_world *w, int32_t body,
                                      double force[3], double torque[3]);
+/*
+** The velocity [m/s] of a body now: an obstacle's obstacle.velocity
+** before its obstacle.move_until, else 0 (the container never moves);
+** velocity[2] = 0 in 2-D. A moving obstacle translates as the scene
+** prescribes, whatever the fluid does. SPH_ERROR_ARGUMENT for a body out
+** of range.
+*/
+SPH_API int32_t sph_world_body_velocity(sph_world *w, int32_t body,
+                                        double velocity[3]);
 
 /* Wall-clock time spent per phase since creation (not simulated data: it
 ** differs from run to run). */

@@ -2,7 +2,7 @@
 ** test_checkpoint.c - sph_world_save and sph_world_restore: a world
 ** restored from a checkpoint steps on bit for bit as the one that saved
 ** it (wcsph with fixed and adaptive steps, the three walls, iisph, a
-** periodic channel, 3-D), on another thread count too; files that do not
+** periodic channel, 3-D, moving obstacles), on another thread count too; files that do not
 ** fit (damaged, cut short, forged, of another scene) are refused with a
 ** message and leave the world as it was.
 */
@@ -109,6 +109,41 @@ static void test_continue_periodic_and_3d(void **state)
     (void)state;
     check_continuation(CHANNEL_2D, NULL, 0, 40, 40);
     check_continuation(DAM_3D, NULL, 0, 20, 20);
+}
+
+/* Moving obstacles are placed from the time alone: a gate lifting out of
+** the dam (each solver), and a block crossing the periodic x of the
+** channel (its particles, at x = 0.09 m, wrap at 0.1 m in the second
+** half). */
+static void test_continue_moving(void **state)
+{
+    static const char *const gate[] = {
+        "obstacle.min=0.1 0", "obstacle.max=0.12 0.17",
+        "obstacle.velocity=0 1", "obstacle.move_until=0.02"};
+    static const char *const gate_iisph[] = {
+        "obstacle.min=0.1 0", "obstacle.max=0.12 0.17",
+        "obstacle.velocity=0 1", "obstacle.move_until=0.02",
+        "simulation.solver=iisph", "simulation.time_step=1e-3",
+        "simulation.adaptive=true"};
+    static const char *const block[] = {
+        "obstacle.min=0.085 0.04", "obstacle.max=0.1 0.06",
+        "obstacle.velocity=1 0", "obstacle.move_until=0.2"};
+    static const char *const faster[] = {
+        "obstacle.min=0.1 0", "obstacle.max=0.12 0.17",
+        "obstacle.velocity=0 2", "obstacle.move_until=0.01"};
+    char dam[512], channel[512];
+    sph_world *w;
+    (void)state;
+    snprintf(dam, sizeof dam, "%s[obstacle]\n", DAM_2D);
+    snprintf(channel, sizeof channel, "%s[obstacle]\n", CHANNEL_2D);
+    check_continuation(dam, gate, 4, 50, 50);
+    /* the same start, another motion: refused */
+    w = make_world(dam, faster, 4, 1);
+    assert_int_equal(sph_world_restore(w, FILE_A), SPH_ERROR_VALUE);
+    assert_non_null(strstr(sph_world_errmsg(w), "walls or obstacles differ"));
+    sph_world_destroy(w);
+    check_continuation(dam, gate_iisph, 7, 10, 10);
+    check_continuation(channel, block, 4, 40, 40);
 }
 
 /* A restart may run longer: end_time and threads are not in the file. */
@@ -297,6 +332,7 @@ int main(void)
         cmocka_unit_test(test_continue_walls),
         cmocka_unit_test(test_continue_iisph),
         cmocka_unit_test(test_continue_periodic_and_3d),
+        cmocka_unit_test(test_continue_moving),
         cmocka_unit_test(test_restore_longer_run),
         cmocka_unit_test(test_restore_refuses),
         cmocka_unit_test(test_save_errors),

@@ -268,6 +268,28 @@ static void test_cli_boundary_frames(void **state)
     assert_false(exists("walls/boundary_000004.vtp"));
 }
 
+/* A moving obstacle: the boundary goes with each frame too, and the
+** frames differ where the slab has moved (0.5 m/s for 8 ms: 4 mm). */
+static void test_cli_moving_frames(void **state)
+{
+    char *first, *last;
+    size_t n0, n4;
+    (void)state;
+    assert_int_equal(run_slabs(40, "--set 'obstacle[0].velocity=0.5 0' "
+                                   "--set obstacle[0].move_until=0.1",
+                               "moving"), 0);
+    assert_true(exists("moving/boundary_000000.vtp"));
+    assert_true(exists("moving/boundary_000004.vtp"));
+    assert_false(exists("moving/boundary.vtp"));
+    first = slurp_out("moving/boundary_000000.vtp", &n0);
+    last = slurp_out("moving/boundary_000004.vtp", &n4);
+    assert_non_null(first);
+    assert_non_null(last);
+    assert_true(n0 != n4 || memcmp(first, last, n0) != 0);
+    free(first);
+    free(last);
+}
+
 static void test_cli_thread_identity(void **state)
 {
     char args[600], *a, *b;
@@ -522,6 +544,7 @@ int main(void)
         cmocka_unit_test(test_cli_obstacle_forces),
         cmocka_unit_test(test_cli_reused_out_dir),
         cmocka_unit_test(test_cli_boundary_frames),
+        cmocka_unit_test(test_cli_moving_frames),
         cmocka_unit_test(test_cli_thread_identity),
         cmocka_unit_test(test_cli_iisph_scene),
         cmocka_unit_test(test_cli_unstable),

@@ -20,11 +20,12 @@ import threading
 
 import numpy as np
 
-#: The ABI this binding was written for: major version 1, at least 1.4.0
+#: The ABI this binding was written for: major version 1, at least 1.5.0
 #: (sph_world_read_f32; the solver figures at the end of sph_stats;
-#: sph_world_save and sph_world_restore; sph_world_body_force).
+#: sph_world_save and sph_world_restore; sph_world_body_force;
+#: sph_world_body_velocity).
 ABI_MAJOR = 1
-ABI_MIN = 10400
+ABI_MIN = 10500
 
 FLUID, BOUNDARY = 0, 1
 FIELDS = {"position": 0, "velocity": 1, "density": 2, "pressure": 3,
@@ -169,6 +170,8 @@ def _declare(lib):
         "sph_world_body_force": (c.c_int32, [W, c.c_int32,
                                              c.POINTER(c.c_double),
                                              c.POINTER(c.c_double)]),
+        "sph_world_body_velocity": (c.c_int32, [W, c.c_int32,
+                                                c.POINTER(c.c_double)]),
     }
     for name, (res, args) in sigs.items():
         f = getattr(lib, name)
@@ -408,6 +411,14 @@ class World:
         """The force of body_wrench, shape (3,) (z = 0 in 2-D)."""
         return self.body_wrench(body)[0]
 
+    def body_velocity(self, body: int) -> np.ndarray:
+        """A body's velocity now [m/s], shape (3,): a moving obstacle's
+        obstacle.velocity until its obstacle.move_until, else 0."""
+        u = (ctypes.c_double * 3)()
+        self._check(self._lib.sph_world_body_velocity(self._handle(), body,
+                                                      u))
+        return np.array(u[:], dtype=np.float64)
+
     def stats(self) -> Stats:
         s = Stats()
         self._check(self._lib.sph_world_stats(self._handle(), ctypes.byref(s),
@@ -456,3 +467,12 @@ class World:
         density and pressure change with the fluid, so an output sends
         the boundary with each state, not once."""
         return self.word("fluid.boundary_pressure") == "dynamic"
+
+    @property
+    def boundary_live(self) -> bool:
+        """The boundary changes from state to state: dynamic walls, or an
+        obstacle that moves now (obstacle.velocity), so an output sends it
+        with each state."""
+        return self.dynamic_walls or any(
+            np.any(self.body_velocity(k) != 0)
+            for k in range(1, self.body_count))

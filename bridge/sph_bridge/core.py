@@ -4,8 +4,9 @@ the tests drive it with their own message family and publish callbacks.
 
 Each timer tick publishes the newest fluid cloud. The boundary goes once
 per world, or, with dynamic walls (fluid.boundary_pressure = dynamic),
-whose particles' density and pressure change with the fluid, with each
-new state, stamped as that state's fluid cloud. Stepping follows the
+whose particles' density and pressure change with the fluid, or with an
+obstacle that moves (obstacle.velocity), with each new state, stamped as
+that state's fluid cloud. Stepping follows the
 parameters: steps_per_publish steps a tick, or with realtime_factor > 0
 as many steps as keep simulated time at realtime_factor times wall time.
 When stepping takes longer than the timer period the simulation moves to
@@ -160,7 +161,7 @@ class BridgeCore:
                 raise
         self.world = world
         self.error = None
-        self.boundary_live = self.world.dynamic_walls
+        self.boundary_live = self.world.boundary_live
         self._anchor()
         self._snapshot()
         self._boundary_due = True
@@ -225,8 +226,8 @@ class BridgeCore:
 
     def tick(self) -> None:
         """One timer callback: step (unless a worker does), then publish
-        the newest cloud, and the boundary once per world (dynamic walls:
-        with each new state)."""
+        the newest cloud, and the boundary once per world (dynamic walls
+        or moving obstacles: with each new state)."""
         if self._boundary_due and not self.boundary_live:
             self._publish_boundary()
         if not self.threaded:
@@ -251,7 +252,7 @@ class BridgeCore:
                 self.publish_wrench(k, make_wrench(
                     self.family, force, torque, stamp, self.params.frame_id))
             if latest[3] is not None and latest[1] != self._boundary_step:
-                # dynamic walls: this state's boundary, with the same stamp
+                # a live boundary: this state's, with the same stamp
                 self.publish_boundary(make_cloud(
                     self.family, latest[3], stamp, self.params.frame_id,
                     self._fields))

@@ -13,7 +13,8 @@ node's ~/save, World.save).
 
 The boundary goes on rt/sph/boundary, reliable and transient-local as the
 node offers it: once, or with dynamic walls (fluid.boundary_pressure =
-dynamic, whose particles' density and pressure change) with each cloud,
+dynamic, whose particles' density and pressure change) or a moving
+obstacle with each cloud,
 at its stamp. A scene's obstacles get geometry_msgs/WrenchStamped on
 rt/sph/obstacle_K/wrench with each cloud, at its stamp (the fluid's force
 on obstacle K and its torque about the frame's origin, as the node
@@ -177,9 +178,9 @@ def run(world, pub, boundary_pub, rate: float, steps_per_publish: int,
     """Publishes a cloud of world on pub every 1/rate s, stepping
     steps_per_publish steps between clouds, until count clouds (0: no
     end) or Ctrl-C; the boundary on boundary_pub once, or with each cloud
-    for dynamic walls; obstacle K's wrench on wrench_pubs[K - 1] with
+    for dynamic walls or moving obstacles; obstacle K's wrench on wrench_pubs[K - 1] with
     each cloud. Returns the clouds sent."""
-    live = world.dynamic_walls
+    live = world.boundary_live
     packer = CloudPacker()
     sent, period = 0, 1.0 / rate
     try:

@@ -3,7 +3,8 @@ with sensor_msgs/PointCloud2 on /sph/particles (one message every --every
 steps) and the boundary on /sph/boundary, playable with
 `ros2 bag play BAG_DIR`. The boundary is recorded once, or with dynamic
 walls (fluid.boundary_pressure = dynamic, whose particles' density and
-pressure change) with each cloud, at the same timestamp. A scene's
+pressure change) or a moving obstacle with each cloud, at the same
+timestamp. A scene's
 obstacles get geometry_msgs/WrenchStamped on /sph/obstacle_K/wrench with
 each cloud (the fluid's force on obstacle K and its torque about the
 frame's origin, as the node publishes them).
@@ -119,7 +120,7 @@ def record(scene, bag_dir, steps=None, end_time=None, every: int = 1,
     if steps is not None:
         steps += start
     t_end = end_time if end_time is not None else w.number("simulation.end_time")
-    live = w.dynamic_walls
+    live = w.boundary_live
     try:
         with BagRecorder(bag_dir, topic=topic, frame_id=frame_id,
                          obstacles=w.body_count - 1) as bag:

@@ -94,18 +94,19 @@ def render_run(directory, field: str = "density", which: str = "last",
     else:
         chosen = [int(i) for i in which.split(",")]
     # the boundary is part 1 of the series: boundary.vtp at every time, or
-    # (dynamic walls) a frame of its own; its points do not move
+    # (dynamic walls, moving obstacles) a frame of its own beside each
     walls = [f for _, part, f in read_pvd(directory / "particles.pvd")
              if part == 1]
-    boundary = read_vtp(walls[0]) if walls else None
     data = [(series[i][0], read_vtp(series[i][1])) for i in chosen]
+    bounds = [read_vtp(walls[i if len(walls) == len(series) else 0])
+              if walls else None for i in chosen]
     # one colour scale for all pictures of a run
     allv = np.concatenate([_values(d, field) for _, d in data])
     limits = (float(np.percentile(allv, 1)), float(np.percentile(allv, 99)))
     if limits[0] == limits[1]:
         limits = (limits[0] - 1, limits[1] + 1)
     written = []
-    for (t, d), i in zip(data, chosen):
+    for (t, d), i, boundary in zip(data, chosen, bounds):
         p = out / f"{field}_{i:06d}.png"
         draw(d, boundary, field, f"{directory.name}: t = {t:.4f} s", p, size,
              limits)

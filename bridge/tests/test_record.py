@@ -166,3 +166,42 @@ def test_cli_refuses_existing(hydro, tmp_path, capsys):
     assert main([str(hydro), str(tmp_path / "exists"), "--steps", "1"]) == 2
     assert main([str(hydro), str(tmp_path / "new"), "--steps", "3"]) == 0
     assert "4 clouds" in capsys.readouterr().out
+
+
+def test_moving_obstacle_boundary_with_each_cloud(slab_tank, tmp_path):
+    """A slab that rises at 0.1 m/s carrying its water: the boundary goes
+    with each cloud, and its points are where the motion puts them, the
+    slab's x0 + u t at each cloud's time (the walls' points stay)."""
+    from sph_bridge.binding import BOUNDARY, World
+    lift = ["obstacle.velocity=0 0.1", "obstacle.move_until=0.5"]
+    n = record(slab_tank, tmp_path / "bag", steps=STEPS, every=EVERY,
+               overrides=lift)
+    got = messages_by_topic(tmp_path / "bag")
+    clouds, walls = got["/sph/particles"], got["/sph/boundary"]
+    assert len(clouds) == len(walls) == n == STEPS // EVERY + 1
+    assert [t for t, _ in walls] == [t for t, _ in clouds]
+    with World(slab_tank, overrides=lift) as w:
+        assert w.boundary_live
+        assert np.array_equal(w.body_velocity(1), [0, 0.1, 0])
+        x0 = w.positions(BOUNDARY)
+        slab = np.zeros(len(x0), bool)
+        slab[-20 * 2:] = True          # 20 x 2 particles, created last
+        times = [w.time]
+        for _ in range(STEPS // EVERY):
+            w.step(EVERY)
+            times.append(w.time)
+    for (_, msg), t in zip(walls, times):
+        pts = unpack(msg.data)
+        y = pts["y"].astype(np.float64)
+        assert np.allclose(y[slab], x0[slab, 1] + 0.1 * t, atol=1e-6)
+        assert np.array_equal(pts["y"][~slab], x0[~slab, 1].astype(np.float32))
+    assert times[-1] > 0
+
+
+def test_fixed_obstacle_boundary_once(slab_tank):
+    """Without a velocity the slab does not move: the boundary is not
+    live, and the body's velocity is 0."""
+    from sph_bridge.binding import World
+    with World(slab_tank) as w:
+        assert not w.boundary_live
+        assert np.array_equal(w.body_velocity(1), [0, 0, 0])

@@ -76,8 +76,8 @@ static void usage(FILE *f)
             "table\n"
             "  --help, --version\n"
             "Writes DIR/stats.csv, DIR/fluid_NNNNNN.vtp, DIR/boundary.vtp "
-            "(dynamic walls:\nDIR/boundary_NNNNNN.vtp) and "
-            "DIR/particles.pvd.\n"
+            "(dynamic walls or\nmoving obstacles: DIR/boundary_NNNNNN.vtp) "
+            "and DIR/particles.pvd.\n"
             "Exit: 0 done, 1 I/O failure, 2 bad input, 3 unstable, 130 "
             "interrupted.\n");
 }
@@ -243,6 +243,19 @@ typedef struct run {
 
 /* A frame, and the checkpoint beside it. An unstable world cannot be
 ** saved (SPH_ERROR_STATE): the checkpoint of the last good frame stays. */
+/* Whether an obstacle moves now: then the boundary goes with each frame. */
+static int bodies_move(sph_world *w)
+{
+    int32_t k, n = sph_world_body_count(w);
+    for (k = 1; k < n; k++) {
+        double u[3] = {0, 0, 0};
+        sph_world_body_velocity(w, k, u);
+        if (u[0] != 0 || u[1] != 0 || u[2] != 0)
+            return 1;
+    }
+    return 0;
+}
+
 static int write_frame(run *r)
 {
     int32_t rc;
@@ -402,7 +415,8 @@ int main(int argc, char **argv)
         if (!make_dirs(dir) || !vtk_series_init(&r.vtk, dir) ||
             !stats_csv_open(&r.csv, dir, r.w) ||
             (write_boundary != 0 &&
-             !vtk_write_boundary(&r.vtk, r.w, wall == 2)) ||
+             !vtk_write_boundary(&r.vtk, r.w,
+                                 wall == 2 || bodies_move(r.w))) ||
             !write_row(&r) || !write_frame(&r)) {
             report_write_error(&r, dir);
             if (r.csv.f)

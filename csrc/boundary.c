@@ -1,0 +1,160 @@
+/*
+** boundary.c - placing the boundary particles (boundary.h): the
+** obstacles' prescribed motion, and binning the boundary by cell.
+**
+** An obstacle with a velocity u translates rigidly, x_b(t) = x_b(0) +
+** u min(t, t_stop), wrapping on periodic axes, with velocity u before
+** t_stop and 0 after. Its faces move with it (c = n.x_face), and the
+** volumes V_b (Akinci et al. 2012, eq. 4) and, for dynamic walls, the
+** walls' share of rho_b follow the new neighbourhoods. The fluid feels the
+** wall's velocity through the no-slip term (wcsph.c, sph_wall_pair) and
+** iisph's continuity source; pressure needs nothing more.
+*/
+#include "boundary.h"
+#include "wcsph.h"
+
+#include <math.h>
+#include <string.h>
+
+void sph__body_velocity(const sph_world *w, int32_t body, double t,
+                        double v[3])
+{
+    const sph_scene_box *o =
+        body > 0 ? &w->scene.obstacles[body - 1] : NULL;
+    int32_t a;
+    for (a = 0; a < 3; a++)
+        v[a] = (o && t < o->move_until) ? o->velocity[a] : 0.0;
+}
+
+/* Displacement of body k at time t. */
+static void displacement(const sph_world *w, int32_t body, double t,
+                         double d[3])
+{
+    const sph_scene_box *o =
+        body > 0 ? &w->scene.obstacles[body - 1] : NULL;
+    double tau = o ? (t < o->move_until ? t : o->move_until) : 0.0;
+    int32_t a;
+    for (a = 0; a < 3; a++)
+        d[a] = o ? o->velocity[a] * tau : 0.0;
+}
+
+static int any_body_moves(const sph_world *w)
+{
+    int32_t k, a;
+    for (k = 1; k < w->nbodies; k++)
+        for (a = 0; a < w->p.dim; a++)
+            if (w->scene.obstacles[k - 1].velocity[a] != 0.0 &&
+                w->scene.obstacles[k - 1].move_until > 0.0)
+                return 1;
+    return 0;
+}
+
+/* Writes the boundary at w->time into the slot arrays, in creation order,
+** from the state at t = 0; and the bodies' largest speed. */
+static void move(sph_world *w)
+{
+    const sph_params *p = &w->p;
+    const int32_t dim = p->dim;
+    int32_t k, a;
+    w->body_speed = 0.0;
+    for (k = 0; k < w->nbodies; k++) {
+        double d[3], u[3], u2 = 0.0;
+        int64_t i;
+        displacement(w, k, w->time, d);
+        sph__body_velocity(w, k, w->time, u);
+        for (a = 0; a < dim; a++)
+            u2 += u[a] * u[a];
+        if (sqrt(u2) > w->body_speed)
+            w->body_speed = sqrt(u2);
+        for (i = w->body_start[k]; i < w->body_start[k + 1]; i++) {
+            double c = (double)w->b0c[i];
+            for (a = 0; a < dim; a++) {
+                double x0 = (double)w->b0x[a][i], x = x0 + d[a];
+                if (p->periodic[a]) { /* into [lo, hi) */
+                    double len = p->hi[a] - p->lo[a];
+                    x -= len * floor((x - p->lo[a]) / len);
+                }
+                c += (double)w->b0n[a][i] * (x - x0);
+                w->bx[a][i] = (sph_real)x;
+                w->bn[a][i] = w->b0n[a][i];
+                w->bv[a][i] = (sph_real)u[a];
+            }
+            w->bc[i] = (sph_real)c;
+            w->bdepth[i] = w->b0depth[i];
+        }
+    }
+}
+
+/* Bins the slot arrays, in creation order on entry, by cell (tmp: nb
+** spare reals), then computes the volumes and the dynamic walls' rest
+** share. */
+static void bin(sph_world *w, sph_real *tmp)
+{
+    const int32_t nb = w->nb, dim = w->p.dim;
+    sph_real *arrays[12];
+    int32_t i, a, count = 0;
+    sph__grid_keys(&w->grid, nb, (const sph_real *const *)w->bx, w->key,
+                   w->threads);
+    sph__grid_sort(&w->grid, nb, w->key, w->bcell_start, w->order);
+    for (a = 0; a < dim; a++) {
+        arrays[count++] = w->bx[a];
+        arrays[count++] = w->bn[a];
+        if (w->bv[a])
+            arrays[count++] = w->bv[a];
+    }
+    arrays[count++] = w->bc;
+    arrays[count++] = w->bdepth;
+    for (a = 0; a < count; a++) {
+        for (i = 0; i < nb; i++)
+            tmp[i] = arrays[a][w->order[i]];
+        memcpy(arrays[a], tmp, (size_t)nb * sizeof(sph_real));
+    }
+    for (i = 0; i < nb; i++)
+        w->bid[i] = w->order[i];
+    sph__boundary_volumes(w);
+    if (w->p.dynamic_wall)
+        sph__boundary_rest(w);
+}
+
+static sph_real *reals(sph_world *w, int32_t n)
+{
+    return (sph_real *)sph__calloc(&w->alloc, (size_t)(n > 0 ? n : 1),
+                                   sizeof(sph_real));
+}
+
+int sph__boundary_init(sph_world *w)
+{
+    const int32_t nb = w->nb, dim = w->p.dim;
+    sph_real *tmp;
+    int32_t a;
+    if (!any_body_moves(w)) {
+        tmp = reals(w, nb);
+        if (!tmp)
+            return 0;
+        bin(w, tmp);
+        sph__free(&w->alloc, tmp);
+        return 1;
+    }
+    for (a = 0; a < dim; a++) {
+        if (!(w->b0x[a] = reals(w, nb)) || !(w->b0n[a] = reals(w, nb)) ||
+            !(w->bv[a] = reals(w, nb)))
+            return 0;
+        memcpy(w->b0x[a], w->bx[a], (size_t)nb * sizeof(sph_real));
+        memcpy(w->b0n[a], w->bn[a], (size_t)nb * sizeof(sph_real));
+    }
+    if (!(w->b0c = reals(w, nb)) || !(w->b0depth = reals(w, nb)) ||
+        !(w->bspare = reals(w, nb)))
+        return 0;
+    memcpy(w->b0c, w->bc, (size_t)nb * sizeof(sph_real));
+    memcpy(w->b0depth, w->bdepth, (size_t)nb * sizeof(sph_real));
+    sph__boundary_place(w);
+    return 1;
+}
+
+void sph__boundary_place(sph_world *w)
+{
+    if (!w->bspare)
+        return;
+    move(w);
+    bin(w, w->bspare);
+}

@@ -1,0 +1,24 @@
+/*
+** boundary.h - placing the boundary particles. Fixed walls are binned by
+** cell once; while an obstacle moves (obstacle.velocity, up to
+** obstacle.move_until) the boundary is moved to the current time from its
+** initial state and binned again each step, so where it is depends on the
+** time alone (restarts and thread counts give the same bits).
+*/
+#ifndef SPH_BOUNDARY_H
+#define SPH_BOUNDARY_H
+
+#include "world.h"
+
+/* After sph__geometry_fill (the boundary in creation order, at t = 0):
+** keeps that state if a body moves, bins the boundary and computes its
+** volumes. Returns 0 when out of memory. */
+SPH_INTERNAL int sph__boundary_init(sph_world *w);
+/* Moves the boundary to w->time and bins it again, when a body moves;
+** otherwise does nothing. */
+SPH_INTERNAL void sph__boundary_place(sph_world *w);
+/* Velocity of body k at time t [m/s] (0 for the container's walls). */
+SPH_INTERNAL void sph__body_velocity(const sph_world *w, int32_t body,
+                                     double t, double v[3]);
+
+#endif /* SPH_BOUNDARY_H */

@@ -1,0 +1,249 @@
+/*
+** test_body_motion.c - obstacles that move (obstacle.velocity up to
+** obstacle.move_until): the scene's checks, the prescribed path and
+** velocity, Galilean invariance of the wall friction, the fluid a plunger
+** displaces (level and lift by hand), and bit-identical results for any
+** thread count. Couette flow under a moving lid is validation case 3
+** (tests/validation, and its fast form in test_validation_fast.py).
+*/
+#include "test_util.h"
+
+#include <math.h>
+#include <string.h>
+
+/* A tank 0.2 m wide with water 0.1 m deep and a plunger 0.04 m wide
+** whose foot starts at 0.12 m, 2 cm above the water, and sinks at
+** 0.2 m/s for 0.3 s, to a foot at y_f = 0.06 m. */
+static const char *const PLUNGER =
+    "[simulation]\ndimension = 2\nspacing = 0.005\ntime_step = 1e-3\n"
+    "adaptive = true\nend_time = 2.5\ngravity = 0 -9.81\n"
+    "[fluid]\ndensity = 1000\nstiffness = 2e5\nviscosity = 0.01\n"
+    "[container]\nmin = 0 0\nmax = 0.2 0.25\n"
+    "[fluid_block]\nmin = 0 0\nmax = 0.2 0.1\n"
+    "[obstacle]\nmin = 0.08 0.12\nmax = 0.12 0.22\n"
+    "velocity = 0 -0.2\nmove_until = 0.3\n";
+
+static void expect_error(const char *text, int32_t code, const char *what)
+{
+    sph_world_def def = sph_default_world_def();
+    sph_world *w = NULL;
+    def.scene_text = text;
+    def.scene_path = "test.ini";
+    assert_int_equal(sph_world_create(&def, &w), code);
+    if (!strstr(sph_world_errmsg(w), what)) {
+        print_error("message '%s' lacks '%s'\n", sph_world_errmsg(w), what);
+        fail();
+    }
+    sph_world_destroy(w);
+}
+
+static void test_scene_checks(void **state)
+{
+    char text[1024];
+    (void)state;
+    /* a velocity without a stop time: the section's line and the key */
+    snprintf(text, sizeof text, "%.*s", (int)(strstr(PLUNGER, "move_until") -
+                                              PLUNGER), PLUNGER);
+    expect_error(text, SPH_ERROR_MISSING,
+                 "test.ini:18: obstacle.move_until: needed with "
+                 "obstacle.velocity");
+    /* sinking for 0.8 s takes the foot to -0.04 m, through the floor's
+       walls (2 layers, down to -0.01 m): refused with where it would be */
+    snprintf(text, sizeof text, "%.*smove_until = 0.8\n",
+             (int)(strstr(PLUNGER, "move_until") - PLUNGER), PLUNGER);
+    expect_error(text, SPH_ERROR_RANGE,
+                 "obstacle.move_until: at t = 0.8 s the box has moved to "
+                 "[-0.04, 0.06] along y, outside the container's walls "
+                 "[-0.01, 0.26]");
+    /* a stop time alone moves nothing and is fine */
+    snprintf(text, sizeof text, "%.*smove_until = 5\n",
+             (int)(strstr(PLUNGER, "velocity") - PLUNGER), PLUNGER);
+    sph_world_destroy(make_world(text, NULL, 0, 1));
+}
+
+/* Where the plunger's particles are: x0 + u min(t, 0.3 s), read at
+** several times against positions at t = 0, with the velocity u before
+** the stop and 0 after; the container's walls stay put. */
+static void test_path(void **state)
+{
+    sph_world *w = make_world(PLUNGER, NULL, 0, 2);
+    const int64_t nb = sph_world_count(w, SPH_BOUNDARY);
+    double *x0 = read_field(w, SPH_BOUNDARY, SPH_FIELD_POSITION);
+    double u[3];
+    int64_t i, moved = 0;
+    int checks = 0;
+    (void)state;
+    assert_int_equal(sph_world_body_count(w), 2);
+    assert_int_equal(sph_world_body_velocity(w, 1, u), SPH_OK);
+    assert_true(u[0] == 0 && u[1] == -0.2 && u[2] == 0);
+    assert_int_equal(sph_world_body_velocity(w, 0, u), SPH_OK);
+    assert_true(u[0] == 0 && u[1] == 0 && u[2] == 0);
+    assert_int_equal(sph_world_body_velocity(w, 2, u), SPH_ERROR_ARGUMENT);
+    assert_int_equal(sph_world_body_velocity(w, 1, NULL), SPH_ERROR_ARGUMENT);
+    while (sph_world_time(w) < 0.5) {
+        const double t = sph_world_time(w);
+        const double dy = -0.2 * (t < 0.3 ? t : 0.3);
+        double *x = read_field(w, SPH_BOUNDARY, SPH_FIELD_POSITION);
+        double *v = read_field(w, SPH_BOUNDARY, SPH_FIELD_VELOCITY);
+        /* the plunger: 8 x 20 particles, created after the walls */
+        for (i = 0; i < nb; i++) {
+            const int plunger = i >= nb - 160;
+            assert_near(x[3 * i], x0[3 * i], 0.0);
+            assert_near(x[3 * i + 1], x0[3 * i + 1] + (plunger ? dy : 0.0),
+                        1e-15);
+            assert_true(v[3 * i] == 0);
+            assert_true(v[3 * i + 1] == (plunger && t < 0.3 ? -0.2 : 0.0));
+            moved += plunger && dy != 0;
+        }
+        assert_int_equal(sph_world_body_velocity(w, 1, u), SPH_OK);
+        assert_true(u[1] == (t < 0.3 ? -0.2 : 0.0));
+        free(x);
+        free(v);
+        checks++;
+        for (i = 0; i < 97; i++)
+            assert_int_equal(sph_world_step(w), SPH_OK);
+    }
+    assert_true(checks > 5 && moved > 0);
+    free(x0);
+    sph_world_destroy(w);
+}
+
+/* Galilean invariance: a particle at rest over a slab sliding at U = 0.5
+** m/s feels the same friction as a particle moving at -U over a slab at
+** rest (only v_i - v_b enters the no-slip term), dragged along U; and the
+** sliding slab's force is minus the particle's change of momentum. */
+static void test_galilean(void **state)
+{
+    static const char *const BASE =
+        "[simulation]\ndimension = 2\nspacing = 0.01\ntime_step = 1e-4\n"
+        "end_time = 1\ngravity = 0 0\n"
+        "[fluid]\ndensity = 1000\nstiffness = 1e5\nviscosity = 1e-3\n"
+        "[container]\nmin = 0 0\nmax = 0.4 0.3\n"
+        "[obstacle]\nmin = 0.1 0.1\nmax = 0.3 0.13\n";
+    const double m = 1000 * 0.01 * 0.01 / LATTICE_SUM_2D;
+    char moving[1024], still[1024];
+    sph_world *a, *b;
+    int n;
+    (void)state;
+    snprintf(moving, sizeof moving, "%svelocity = 0.5 0\nmove_until = 0.01\n"
+             "[particle]\nposition = 0.2 0.137\nvelocity = 0 0\n", BASE);
+    snprintf(still, sizeof still, "%s[particle]\nposition = 0.2 0.137\n"
+             "velocity = -0.5 0\n", BASE);
+    a = make_world(moving, NULL, 0, 1);
+    b = make_world(still, NULL, 0, 1);
+    for (n = 0; n < 5; n++) {
+        double va0[3], vb0[3], va1[3], vb1[3], f[3], dt;
+        sph_stats s;
+        sph_world_read(a, SPH_FLUID, SPH_FIELD_VELOCITY, va0, 3);
+        sph_world_read(b, SPH_FLUID, SPH_FIELD_VELOCITY, vb0, 3);
+        assert_int_equal(sph_world_body_force(a, 1, f, NULL), SPH_OK);
+        assert_int_equal(sph_world_step(a), SPH_OK);
+        assert_int_equal(sph_world_step(b), SPH_OK);
+        sph_world_stats(a, &s, sizeof s);
+        dt = s.dt;
+        sph_world_read(a, SPH_FLUID, SPH_FIELD_VELOCITY, va1, 3);
+        sph_world_read(b, SPH_FLUID, SPH_FIELD_VELOCITY, vb1, 3);
+        assert_true(va1[0] - va0[0] > 0); /* dragged along +x */
+        assert_near(va1[0] - va0[0], vb1[0] - vb0[0],
+                    1e-9 * fabs(va1[0] - va0[0]));
+        assert_near(va1[1] - va0[1], vb1[1] - vb0[1],
+                    1e-9 * fabs(va1[0] - va0[0]));
+        assert_near(f[0], -m * (va1[0] - va0[0]) / dt, 1e-9 * fabs(f[0]));
+    }
+    sph_world_destroy(a);
+    sph_world_destroy(b);
+}
+
+/* The plunger, settled after it stops: the water it displaced, (W - w)
+** (H' - y_f) + W y_f = W H, stands at H' = y_f + W (H - y_f)/(W - w) =
+** 0.11 m, 1 cm above the 0.1 m it started at; the plunger feels rho_c g w
+** (H' - y_f) = 19.62 N/m (1 + p_c/k) upwards, p_c = rho0 g (H' - y_f)/2
+** at the middle of its wetted height (as test_body_force's Archimedes;
+** iisph keeps rho0, p_c/k = 0), and the floor carries the water's weight
+** and that. Within 3 % with the state equation (1.008 measured); iisph's
+** pressures are noisier (1.031 measured here, 0.956 for case 6's box):
+** within 5 %. No fluid particle is left inside the plunger's box. While
+** it sinks, iisph's continuity source takes the wall's velocity, so the
+** largest compression stays near the solver's tolerance (0.1 % on the
+** mean): within 0.2 % (0.0996 % measured; without the wall's velocity
+** in the source 0.42 %). */
+static void plunger(const char *const *sets, int count, double k,
+                    double within)
+{
+    sph_world *w = make_world(PLUNGER, sets, count, 0);
+    const double g = 9.81, yf = 0.06, W = 0.2, wp = 0.04, H = 0.1;
+    const double level = yf + W * (H - yf) / (W - wp);
+    const double pc = 1000 * g * (level - yf) / 2;
+    const double lift = 1000 * g * wp * (level - yf) * (1 + pc / k);
+    double plunger[3], floor[3], top = 0, *x, squeeze = 0;
+    int64_t i, n, inside = 0;
+    sph_stats s;
+    while (sph_world_time(w) < 2.5) {
+        assert_int_equal(sph_world_step(w), SPH_OK);
+        sph_world_stats(w, &s, sizeof s);
+        if (s.time < 0.35 && s.max_density_error > squeeze)
+            squeeze = s.max_density_error;
+    }
+    sph_world_stats(w, &s, sizeof s);
+    assert_true(s.kinetic_energy < 1e-5 * s.total_mass * g * H);
+    assert_int_equal(sph_world_body_force(w, 1, plunger, NULL), SPH_OK);
+    assert_int_equal(sph_world_body_force(w, 0, floor, NULL), SPH_OK);
+    /* the level: the top particle of the columns beside the walls, half a
+       spacing below the surface */
+    x = read_field(w, SPH_FLUID, SPH_FIELD_POSITION);
+    n = sph_world_count(w, SPH_FLUID);
+    for (i = 0; i < n; i++) {
+        if (x[3 * i] < 0.01 && x[3 * i + 1] > top)
+            top = x[3 * i + 1];
+        inside += x[3 * i] > 0.08 && x[3 * i] < 0.12 && x[3 * i + 1] > yf;
+    }
+    free(x);
+    print_message("level %.4f m (hand %.4f), plunger %.3f N/m (hand %.3f, "
+                  "ratio %.4f), floor %.3f (M g + lift %.3f); largest "
+                  "compression while it sinks %.5f\n",
+                  top + 0.0025, level, plunger[1], lift, plunger[1] / lift,
+                  -floor[1], s.total_mass * g + plunger[1], squeeze);
+    assert_int_equal(inside, 0);
+    assert_near(top + 0.0025, level, 0.0025);
+    assert_near(plunger[1] / lift, 1.0, within);
+    if (count > 0) /* iisph */
+        assert_true(squeeze < 0.002);
+    assert_near(-floor[1], s.total_mass * g + plunger[1],
+                2e-3 * s.total_mass * g);
+    sph_world_destroy(w);
+}
+
+static void test_plunger(void **state)
+{
+    static const char *const iisph[] = {"simulation.solver=iisph"};
+    (void)state;
+    plunger(NULL, 0, 2e5, 0.03);
+    plunger(iisph, 1, HUGE_VAL, 0.05);
+}
+
+/* Moving bodies keep results bit-identical for any thread count: the
+** boundary is placed from its initial state and the time alone. */
+static void test_threads(void **state)
+{
+    static const char *const dyn[] = {"fluid.boundary_pressure=dynamic"};
+    static const char *const iisph[] = {"simulation.solver=iisph"};
+    (void)state;
+    assert_true(run_hash(PLUNGER, NULL, 0, 1, 400) ==
+                run_hash(PLUNGER, NULL, 0, 2, 400));
+    assert_true(run_hash(PLUNGER, dyn, 1, 1, 400) ==
+                run_hash(PLUNGER, dyn, 1, 2, 400));
+    assert_true(run_hash(PLUNGER, iisph, 1, 1, 150) ==
+                run_hash(PLUNGER, iisph, 1, 2, 150));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_scene_checks),
+        cmocka_unit_test(test_path),
+        cmocka_unit_test(test_galilean),
+        cmocka_unit_test(test_plunger),
+        cmocka_unit_test(test_threads),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
