@@ -16,7 +16,8 @@ enum { BOUNDARY_VOLUME, BOUNDARY_REST, BOUNDARY_PRESSURE };
 ** -rho0 (2 or 1) p_i/rho_i^2 (minus rho0 p_b/rho_b^2 for dynamic walls)
 ** with the boundary mass rho0 V_b; viscosity (2.8) with the no-slip wall
 ** velocity of Morris et al. (1997, eq. 31-32), visc_dv = 2(d+2) nu_b
-** v_i.x_ib, v_ib = beta v_i, beta = 1 + d_b/D with D = max(d_i, d_b),
+** v_i.x_ib, v_ib = beta v_i (a moving wall: v_i - v_b for v_i, the
+** velocity relative to it), beta = 1 + d_b/D with D = max(d_i, d_b),
 ** d_i and d_b the distances to the wall face, which caps beta at 2 (the
 ** mirror velocity v_b = -v_i), also for a particle behind the face. One
 ** division gives 1/r, 1/(r^2 + 0.01h^2) and 1/D; r2e = r^2 + 0.01h^2,

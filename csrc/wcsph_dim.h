@@ -413,7 +413,8 @@ static SPH_ALWAYS_INLINE void NAME(force_body)(sph_world *w, int32_t blk,
 ** factor p_i/rho_i^2 is w->pterm's (the state equation's), or with iisph
 ** press_i/rho_i^2 from the last solve's pressures, as that solver's
 ** pressure pass applies them (its force pass, with no state equation,
-** gives the viscous part). The torque about the origin sums x_b x f_b
+** gives the viscous part); the friction takes v_i - v_b where a body
+** moves, as the force pass does. The torque about the origin sums x_b x f_b
 ** over the body's particles b, f_b the force on b; each pair's force lies
 ** along x_ib, so x_i x f gives the same. Serial in slot order, so the
 ** sums do not depend on the thread count. */

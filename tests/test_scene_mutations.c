@@ -3,8 +3,9 @@
 ** mutated thousands of ways with a fixed seed (bytes flipped, spans cut,
 ** lines repeated, values swapped for extremes, sections added, text cut
 ** short), each either build a world that steps and reads back finite
-** numbers (the forces on its bodies too), or fail with a known status and a message that starts with
-** the scene's name and, where it names a line, a line the text has.
+** numbers (the forces on its bodies and their velocities too), or fail
+** with a known status and a message that starts with the scene's name
+** and, where it names a line, a line the text has.
 ** Under `make asan` the same runs check every access and every free.
 ** (tests/fuzz/ holds the coverage-guided form of this for libFuzzer.)
 */
@@ -170,8 +171,8 @@ static void check_failure(int32_t rc, const sph_world *w, const char *text,
 }
 
 /* A built world: two steps; while they succeed, every particle's
-** position and density are finite; after them, the force and torque on
-** every body (the container and each obstacle) are. */
+** position and density are finite; after them, the force, torque and
+** velocity of every body (the container and each obstacle) are. */
 static void check_world(sph_world *w, const char *text)
 {
     int32_t body;
@@ -203,12 +204,14 @@ static void check_world(sph_world *w, const char *text)
     }
     assert_true(sph_world_body_count(w) >= 1);
     for (body = 0; body < sph_world_body_count(w); body++) {
-        double f[3], t[3];
+        double f[3], t[3], u[3];
         assert_int_equal(sph_world_body_force(w, body, f, t), SPH_OK);
-        if (!isfinite(f[0] + f[1] + f[2] + t[0] + t[1] + t[2])) {
-            print_error("body %d: force %g %g %g, torque %g %g %g\n--- "
-                        "scene:\n%s\n", body, f[0], f[1], f[2], t[0], t[1],
-                        t[2], text);
+        assert_int_equal(sph_world_body_velocity(w, body, u), SPH_OK);
+        if (!isfinite(f[0] + f[1] + f[2] + t[0] + t[1] + t[2] + u[0] + u[1] +
+                      u[2])) {
+            print_error("body %d: force %g %g %g, torque %g %g %g, velocity "
+                        "%g %g %g\n--- scene:\n%s\n", body, f[0], f[1], f[2],
+                        t[0], t[1], t[2], u[0], u[1], u[2], text);
             fail();
         }
     }
@@ -267,7 +270,7 @@ static const char *const SCENES[] = {
     "scenes/dam_break_2d.ini",        "scenes/dam_break_2d_iisph.ini",
     "scenes/dam_break_3d.ini",        "scenes/hydrostatic_2d.ini",
     "scenes/single_particle_2d.ini",  "scenes/slabs_2d.ini",
-    "scenes/dam_break_obstacle_2d.ini",
+    "scenes/dam_break_obstacle_2d.ini", "scenes/dam_break_gate_2d.ini",
     "tests/validation/scenes/poiseuille_2d.ini",
 };
 
@@ -292,7 +295,7 @@ static void test_mutated_scenes(void **state)
 static void test_every_key_extreme(void **state)
 {
     static const char *const bases[] = {
-        "scenes/dam_break_2d.ini",
+        "scenes/dam_break_gate_2d.ini", /* the keys of a moving obstacle */
         "tests/validation/scenes/hydrostatic_3d.ini", /* 2000 particles */
     };
     size_t b, v;

@@ -61,7 +61,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             abort();
         for (k = 0; k < sph_world_body_count(w); k++) {
             double f[3], t[3];
-            if (sph_world_body_force(w, k, f, t) != SPH_OK)
+            if (sph_world_body_force(w, k, f, t) != SPH_OK ||
+                sph_world_body_velocity(w, k, f) != SPH_OK)
                 abort();
         }
     }

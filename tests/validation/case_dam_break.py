@@ -21,6 +21,7 @@ DT_SAMPLE = 0.05          # T between samples
 NEIGHBOURS = 3            # the front particle needs this many within 2 dx
 NEIGHBOURS_STRICT = 10    # a stricter front, to show the definition's weight
 WATER_WALL = "nu_b = 1e-6, water"
+GATE_SPEEDS = (1.5, 3.0)  # m/s: lift speeds of the gate (extra lines)
 
 
 def experiment():
@@ -43,12 +44,13 @@ def front_x(x: np.ndarray, dx: float, neighbours: int = NEIGHBOURS) -> float:
     return float("nan")
 
 
-def run(res: int, threads: int = 0, extra=(), strict=None):
+def run(res: int, threads: int = 0, extra=(), strict=None,
+        scene="dam_break_2d.ini"):
     """T, Z samples of one resolution, and the world at the end; the front
     with NEIGHBOURS_STRICT neighbours is appended to the list strict."""
     dx = A / res
     t_of = np.sqrt(A / (2 * G))
-    w = World(SCENES / "dam_break_2d.ini",
+    w = World(SCENES / scene,
               overrides=[f"simulation.spacing={dx!r}",
                          f"simulation.end_time={T_END * t_of}", *extra],
               threads=threads)
@@ -121,11 +123,27 @@ def case(out, quick: bool, threads: int = 0) -> Section:
                                Te, Ze)[2] for res in resolutions}
     area = area_kept(20, 2.0 if quick else 4.0, threads)
 
+    # a gate lifted from the column (scenes/dam_break_gate_2d.ini), 3
+    # spacings thick, risen 0.1 m at GATE_SPEEDS
+    gates = []
+    for speed_g in ([] if quick else GATE_SPEEDS):
+        dx = A / 80
+        T, Z, w = run(80, threads, [f"obstacle.max={A + 3 * dx!r} 0.12573",
+                                    f"obstacle.velocity=0 {speed_g}",
+                                    f"obstacle.move_until={0.1 / speed_g!r}"],
+                      scene="dam_break_gate_2d.ini")
+        w.close()
+        s, _, r, _ = metrics(T, Z, Te, Ze)
+        gates.append((speed_g, s, r, T, Z))
+
     p = plt()
     fig, ax = p.subplots(figsize=(6.4, 4.4))
     ax.plot(Te, Ze, "ko", ms=5, label="Martin & Moyce (1952)")
     for res in resolutions:
         ax.plot(*runs[res], lw=1.4, label=f"libsph a/h = {res}")
+    for g in gates:
+        ax.plot(g[3], g[4], "--", lw=1.0,
+                label=f"a/h = 80, gate lifted at {g[0]:g} m/s")
     ax.set_xlim(0, T_END)
     ax.set_ylim(1, 5)
     finish(fig, ax, out / "dam_break_front.png",
@@ -149,6 +167,9 @@ def case(out, quick: bool, threads: int = 0) -> Section:
                flowing[fine], ", ".join(f"a/h={r}: {flowing[r]:.4f}"
                                         for r in resolutions[:-1]), None),
     ]
+    results += [Result("dam_break", f"a/h=80, gate lifted at {g[0]:g} m/s: "
+                       "speed, RMS (extra)", g[1], f"RMS {g[2]:.3f}", None)
+                for g in gates]
     results += [Result("dam_break", f"a/h={res}, front with >= "
                        f"{NEIGHBOURS_STRICT} neighbours: RMS (extra)",
                        strict_rms[res], "front definition", None)
@@ -186,7 +207,9 @@ def case(out, quick: bool, threads: int = 0) -> Section:
         results.append(Result("dam_break", f"a/h=80, {label}: speed, RMS "
                               "(extra)", s, f"RMS {r:.3f}", None))
     sens_table = ("\n| a/h = 80, changed from the scene | front speed | RMS |\n"
-                  "|---|---|---|\n" + "\n".join(sens) + "\n") if sens else ""
+                  "|---|---|---|\n" + "\n".join(sens + [
+                      f"| gate lifted at {g[0]:g} m/s | {g[1]:.3f} | "
+                      f"{g[2]:.3f} |" for g in gates]) + "\n") if sens else ""
     choices = "" if not sens else f"""
 The modelling choices of the solver (smoothing length, state equation,
 wall pressure, pressure clamping, and the implicit incompressible solver
@@ -198,6 +221,17 @@ m^2/s at 20 C) at no-slip walls, the wall shear on the thin surge
 lowers the fitted speed from {free[0]:.3f} to {water[0]:.3f} (the
 experiment's {espeed:.3f}) and the RMS error only from {free[1]:.3f} to
 {water[1]:.3f}: the lead built up before T ~ 1.4 remains."""
+    gate_text = "" if not gates else f"""
+A gate does not remove that lead in this model. With a gate 3 spacings
+thick lifted from the column (`scenes/dam_break_gate_2d.ini`) at
+{" and ".join(f"{g[0]:g}" for g in gates)} m/s, the water jets out under
+it before the column has fallen, so the front leads the experiment at
+T < 1 more than the instant release's, and the fitted speed falls to
+{" and ".join(f"{g[1]:.3f}" for g in gates)} (RMS
+{" and ".join(f"{g[2]:.3f}" for g in gates)}, against {free[1]:.3f}
+released at once, a/h = 80). Martin & Moyce's release mechanism and its
+speed are not documented in the sources used here, so none of these
+runs is taken as the experiment."""
     kept = (": at every resolution within 1 % of the initial area, so no "
             "lost volume moves the front"
             if min(flowing.values()) >= 0.99 else "")
@@ -220,8 +254,9 @@ at a/h = {resolutions}{kept}.
 
 The front converges with resolution. It matches the first experimental
 point (T = 0.41) and the experiment's speed after T ~ 2, but runs ahead in
-between (0.8 < T < 2), the phase in which Martin & Moyce's gate was still
-opening (the best-fit shift above absorbs it). The scene's viscosity
+between (0.8 < T < 2), the phase in which Martin & Moyce's gate is said to
+have been still opening (the best-fit shift above absorbs it).{gate_text}
+The scene's viscosity
 nu = 3e-4 m^2/s was chosen as an artificial viscosity (Monaghan
 alpha = 8 nu / (h c) ~ 0.07 at a/h = 40) before any comparison. The table
 shows how a more or less viscous fluid, or wall friction, would move the

@@ -1,7 +1,9 @@
 """Case 3: Poiseuille flow (Morris, Fox & Zhu 1997). A channel periodic
 along x, driven by a body force: the steady profile against
 u(y) = F y (L - y) / (2 nu), the start-up against the series solution, and
-the effective viscosity of the discrete Laplacian."""
+the effective viscosity of the discrete Laplacian. And Couette flow, the
+same channel under a lid that moves (a moving obstacle): u(y) = U y / L
+and its start-up series."""
 
 from __future__ import annotations
 
@@ -25,18 +27,44 @@ def series(y, t, terms=200):
     return u
 
 
-def run(correction: bool, threads: int = 0):
-    w = World(VSCENES / "poiseuille_2d.ini",
-              overrides=[f"fluid.viscosity_correction={str(correction).lower()}"],
-              threads=threads)
+U_LID = 1.25e-5    # couette_2d.ini: the lid's speed [m/s]
+
+
+def couette_series(y, t, terms=400):
+    """Couette start-up from rest, the lid at y = L moving at U from t = 0
+    (by separation of variables; Morris et al. 1997 test the same flow):
+    u = U y/L + sum_n 2U (-1)^n / (n pi) sin(n pi y/L) exp(-nu n^2 pi^2
+    t/L^2), which is 0 at t = 0 (the sine series of y/L)."""
+    u = U_LID * y / L
+    for n in range(1, terms):
+        u += (2 * U_LID * (-1) ** n / (n * np.pi) * np.sin(n * np.pi * y / L)
+              * np.exp(-NU * n * n * np.pi ** 2 * t / (L * L)))
+    return u
+
+
+def profiles_of(scene, overrides=(), times=TIMES, threads: int = 0):
+    """(t, y, u_x) of the fluid at each of times."""
+    w = World(scene, overrides=list(overrides), threads=threads)
     profiles = []
-    for t in TIMES:
+    for t in times:
         w.run_until(t)
         y = w.positions()[:, 1]
         u = w.velocities()[:, 0]
         profiles.append((w.time, y, u))
     w.close()
     return profiles
+
+
+def run(correction: bool, threads: int = 0):
+    return profiles_of(VSCENES / "poiseuille_2d.ini",
+                       [f"fluid.viscosity_correction={str(correction).lower()}"],
+                       threads=threads)
+
+
+def couette_errors(profiles):
+    """Largest |u - u_series| / U over each sampled time."""
+    return [float(np.max(np.abs(u - couette_series(y, t))) / U_LID)
+            for t, y, u in profiles]
 
 
 def fit_viscosity(y, u):
@@ -86,6 +114,8 @@ def case(out, quick: bool, threads: int = 0) -> Section:
     steady = errors(cor)[-1]
     transient = max(errors(cor))
     predicted = lattice_shear_factor()
+    lid = profiles_of(VSCENES / "couette_2d.ini", threads=threads)
+    lid_err = couette_errors(lid)
 
     p = plt()
     fig, axs = p.subplots(1, 2, figsize=(9, 4), sharey=True)
@@ -106,6 +136,20 @@ def case(out, quick: bool, threads: int = 0) -> Section:
     fig.savefig(out / "poiseuille.png")
     p.close(fig)
 
+    fig, ax = p.subplots(figsize=(5.4, 4))
+    for t, y, u in lid:
+        o = np.argsort(y)
+        ax.plot(y[o] / L, u[o] / U_LID, ".", ms=2)
+        ax.plot(yy / L, couette_series(yy, t) / U_LID, "k-", lw=0.8)
+    ax.set_xlabel("y / L")
+    ax.set_ylabel("u / U")
+    ax.set_title("Couette start-up under a moving lid:\nparticles (dots), "
+                 "series (lines)", fontsize=10)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out / "couette.png")
+    p.close(fig)
+
     results = [
         Result("poiseuille", "steady max |u - u_exact| / u_max", steady,
                "<= 0.02", steady <= 0.02),
@@ -118,6 +162,10 @@ def case(out, quick: bool, threads: int = 0) -> Section:
                "1 +- 2 %", abs(nu_cor / NU - 1) <= 0.02),
         Result("poiseuille", "wall slip length / dx (extra)", slip_cor / 2.5e-5,
                "Morris walls", None),
+        Result("poiseuille", "Couette, moving lid: steady max |u - U y/L| / U",
+               lid_err[-1], "<= 0.02", lid_err[-1] <= 0.02),
+        Result("poiseuille", "Couette, moving lid: start-up max error / U",
+               max(lid_err), "<= 0.02", max(lid_err) <= 0.02),
     ]
     text = f"""`tests/validation/scenes/poiseuille_2d.ini` is the case of Morris et
 al. (1997): L = 1 mm, F = 1e-4 m/s^2, nu = 1e-6 m^2/s (u_max = 1.25e-5 m/s,
@@ -139,5 +187,15 @@ leaving a slip length of {slip_cor / 2.5e-5:.3f} dx (with v_b = 0 it was
 0.38 dx). Steady error {steady * 100:.2f} %, start-up error at most
 {transient * 100:.2f} % of u_max. Without the correction the profile is
 {(1 / (nu_raw / NU) - 1) * 100:.0f} % too fast.
+
+Couette flow (`tests/validation/scenes/couette_2d.ini`): the same channel
+without the body force, under a lid three spacings thick that moves along
+x at U = {U_LID:g} m/s from t = 0 (an `[obstacle]` with a velocity,
+wrapping around the periodic axis), with the viscosity correction. The
+fluid feels the lid only through the no-slip term with the wall's
+velocity, v_i - v_b. Against u = U y/L and its start-up series (Morris et
+al. 1997) at the same times: largest error {max(lid_err) * 100:.2f} % of U
+during the start-up, {lid_err[-1] * 100:.3f} % at t = {lid[-1][0]:g} s.
 """
-    return Section("3. Poiseuille flow", results, text, ["poiseuille.png"])
+    return Section("3. Poiseuille and Couette flow", results, text,
+                   ["poiseuille.png", "couette.png"])

@@ -6,6 +6,7 @@ import numpy as np
 
 import case_dam_break as dam
 import case_hydrostatic as hyd
+import case_poiseuille as flow
 
 
 def test_dam_break_coarse():
@@ -78,3 +79,22 @@ def test_tall_wall_energy():
     assert gain["conservative"] <= 1e-4, gain
     assert gain["dynamic"] <= 1e-4, gain    # with the walls' own energy
     assert gain["mirrored"] >= 1e-3, gain  # the control: the test can see it
+
+
+def test_couette_coarse():
+    """Couette flow under a moving lid (case 3) at L/20: the start-up
+    follows the series within 2 % of the lid's speed, and the profile
+    reaches U y/L within 1 % by t = 0.3 s (three decay times)."""
+    from common import VSCENES
+    dx = 5e-5                  # periodic length: 8 spacings, 4 cells
+    top = flow.L + 3 * dx
+    coarse = [f"simulation.spacing={dx}", f"container.max=4e-4 {top}",
+              "fluid_block.max=4e-4 1e-3", f"obstacle.max=4e-4 {top}"]
+    prof = flow.profiles_of(VSCENES / "couette_2d.ini", coarse,
+                            times=[0.01, 0.03, 0.1, 0.3])
+    err = flow.couette_errors(prof)
+    assert max(err) <= 0.02, err
+    assert err[-1] <= 0.01, err
+    # the lid moved the fluid: the top layer near U, the bottom near 0
+    t, y, u = prof[-1]
+    assert u[y > 0.9 * flow.L].mean() > 0.9 * flow.U_LID
