@@ -12,6 +12,14 @@ from common import (G, Result, Section, UnstableError, VSCENES, World, finish,
 from sph_bridge.binding import BOUNDARY
 
 DYNAMIC = 2        # fluid.boundary_pressure = dynamic, as a number
+# the paddle's runs: label (ending "(extra)": reported only), overrides
+PADDLES = [
+    ("0.2 m/s, conservative", []),
+    ("0.5 m/s, conservative", ["obstacle.velocity=-0.5 0",
+                               "obstacle.move_until=0.16"]),
+    ("0.2 m/s, dynamic", ["fluid.boundary_pressure=dynamic"]),
+    ("0.2 m/s, mirrored (extra)", ["fluid.boundary_pressure=mirrored"]),
+]
 
 
 def internal_energy(rho, m, rho0, k):
@@ -33,7 +41,10 @@ def wall_energy(w, rho0, k):
 
 
 def run(scene, overrides, threads, every=20):
-    """Steps to the end (or to an instability); returns the figures."""
+    """Steps to the end (or to an instability); returns the figures, with
+    W the work done on the fluid by the obstacles that move: -sum F.u dt,
+    F the fluid's force on one in the state a step starts from and u its
+    velocity then."""
     w = World(scene, overrides=overrides, threads=threads)
     t_end = w.number("simulation.end_time")
     rho0 = w.number("fluid.density")
@@ -43,8 +54,8 @@ def run(scene, overrides, threads, every=20):
     M, m = s0.total_mass, s0.total_mass / w.fluid_count
     P0 = np.array(s0.momentum[:2])
     J = np.zeros(2)
-    scale, worst_p, worst_m = 0.0, 0.0, 0.0
-    rec = {"t": [], "KE": [], "PE": [], "EI": [], "EW": []}
+    scale, worst_p, worst_m, work = 0.0, 0.0, 0.0, 0.0
+    rec = {"t": [], "KE": [], "PE": [], "EI": [], "EW": [], "W": []}
     status = "ran to the end"
 
     def sample(s):
@@ -54,12 +65,16 @@ def run(scene, overrides, threads, every=20):
         rec["EW"].append(wall_energy(w, rho0, k))
         rec["EI"].append(internal_energy(w.densities(), m, rho0, k) +
                          rec["EW"][-1])
+        rec["W"].append(work)
 
     sample(s0)
     try:
         while w.time < t_end * (1 - 1e-12):
+            power = -sum(float(np.dot(w.body_force(b), w.body_velocity(b)))
+                         for b in range(1, w.body_count))
             w.step()
             s = w.stats()
+            work += power * s.dt
             J += s.dt * (np.array(s.wall_force[:2]) + M * np.array([0.0, g]))
             scale += s.dt * M * max(abs(g), 1.0)
             dP = np.array(s.momentum[:2]) - P0
@@ -92,6 +107,13 @@ def case(out, quick: bool, threads: int = 0) -> Section:
     rel = {n: (r["E"][-1] - r["E"][0]) / r["avail"]
            for n, r in (("cons", cons), ("mirr", mirr), ("dyn", dyn),
                         ("ctrl", ctrl))}
+    # a paddle pushing the water: its work against the energy change
+    paddle = {}
+    for label, extra in PADDLES:
+        r = run(VSCENES / "paddle_2d.ini", extra, threads)
+        gap = (r["E"] - r["E"][0]) - r["W"]
+        paddle[label] = (r["W"][-1], gap[-1] / r["W"][-1],
+                         float(np.max(np.abs(gap))) / r["W"][-1], r["status"])
 
     p = plt()
     # left: all four; right: without the mirrored wall, at its own scale
@@ -132,6 +154,15 @@ def case(out, quick: bool, threads: int = 0) -> Section:
         Result("conservation", "max |dP - impulse| / (M g t), mirrored",
                mirr["worst_p"], "<= 1e-9", mirr["worst_p"] <= 1e-9, "{:.2e}"),
     ]
+    for label, (W, end_gap, worst_gap, status) in paddle.items():
+        judged = label.endswith("(extra)") is False
+        results.append(Result(
+            "conservation", f"paddle {label}: max |dE - W| / W", worst_gap,
+            ("<= 0.02" if judged else status) + f", W = {W:.3g} J/m",
+            worst_gap <= 0.02 if judged else None, "{:.4f}"))
+    paddle_text = "\n".join(
+        f"| {label} | {v[0]:.4g} | {v[1] * 100:+.3f} % | {v[2] * 100:.3f} % "
+        f"| {v[3]} |" for label, v in paddle.items())
     text = f"""`tests/validation/scenes/slosh_2d.ini`: a block 0.2 x 0.15 m thrown at
 0.5 m/s into a closed 0.4 x 0.3 m box, no viscosity, {cons['t_end']:g} s.
 The mass is the particle count times the particle mass and does not change.
@@ -171,5 +202,19 @@ step keep energy. The shipped scenes keep the report's mirrored pressure
 (with their viscosity the pumping is damped), except the 1-million-particle
 dam break: there, along a 2 m wall at low dissipation, the mirrored wall
 made a 12 m/s jet within 0.02 s, so it uses the conservative wall.
+
+A moving wall does work. In `tests/validation/scenes/paddle_2d.ini` a
+plate 2 cm thick moves 8 cm to the left into water at rest in the same
+box (no viscosity) and stops; the work it does on the fluid, W = -sum
+F.u dt (F the fluid's force on it from `sph_world_body_force`, u its
+velocity), must be the fluid's energy change dE (with the dynamic
+walls' internal energy), over 1 s. Through the boundary's share of the
+density a moving wall changes the internal energy at the rate the
+pair forces' power against u gives, so the energy-consistent walls
+keep the balance; the mirrored one, the control, adds its excess:
+
+| paddle | W [J/m] | dE - W at the end, / W | largest gap dE - W, / W | run |
+|---|---|---|---|---|
+{paddle_text}
 """
     return Section("4. Conservation", results, text, ["conservation_energy.png"])

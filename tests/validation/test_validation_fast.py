@@ -98,3 +98,22 @@ def test_couette_coarse():
     # the lid moved the fluid: the top layer near U, the bottom near 0
     t, y, u = prof[-1]
     assert u[y > 0.9 * flow.L].mean() > 0.9 * flow.U_LID
+
+
+def test_paddle_work():
+    """A paddle pushing water without viscosity (case 4): its work -sum
+    F.u dt is the fluid's energy change within 2 % all along with the
+    conservative wall; the mirrored wall, the control, pumps energy in
+    on top of it until the run blows up."""
+    import case_conservation as cons
+    from common import VSCENES
+    fast = ["obstacle.velocity=-0.5 0", "obstacle.move_until=0.16",
+            "simulation.end_time=0.5"]
+    gaps = {}
+    for wall in ("conservative", "mirrored"):
+        r = cons.run(VSCENES / "paddle_2d.ini",
+                     [*fast, f"fluid.boundary_pressure={wall}"], 0)
+        assert r["W"][-1] > 10.0            # J/m: the paddle did push
+        gaps[wall] = np.max(np.abs(r["E"] - r["E"][0] - r["W"])) / r["W"][-1]
+    assert gaps["conservative"] <= 0.02, gaps
+    assert gaps["mirrored"] >= 0.1, gaps   # the control: the test sees it
