@@ -1,9 +1,9 @@
 /*
 ** test_body_motion.c - obstacles that move (obstacle.velocity up to
 ** obstacle.move_until): the scene's checks, the prescribed path and
-** velocity, Galilean invariance of the wall friction, the fluid a plunger
-** displaces (level and lift by hand), and bit-identical results for any
-** thread count. Couette flow under a moving lid is validation case 3
+** velocity, Galilean invariance of the wall friction (2-D and 3-D), the
+** fluid a plunger displaces (level and lift by hand; a 3-D plunger with
+** each solver), and bit-identical results for any thread count. Couette flow under a moving lid is validation case 3
 ** (tests/validation, and its fast form in test_validation_fast.py).
 */
 #include "test_util.h"
@@ -111,26 +111,25 @@ static void test_path(void **state)
 /* Galilean invariance: a particle at rest over a slab sliding at U = 0.5
 ** m/s feels the same friction as a particle moving at -U over a slab at
 ** rest (only v_i - v_b enters the no-slip term), dragged along U; and the
-** sliding slab's force is minus the particle's change of momentum. */
-static void test_galilean(void **state)
+** sliding slab's force is minus the particle's change of momentum. In
+** 2-D along x, in 3-D along z; m the particle's mass (0: the world's). */
+static void galilean(const char *base, const char *u, const char *minus_u,
+                     const char *at, int axis, double m)
 {
-    static const char *const BASE =
-        "[simulation]\ndimension = 2\nspacing = 0.01\ntime_step = 1e-4\n"
-        "end_time = 1\ngravity = 0 0\n"
-        "[fluid]\ndensity = 1000\nstiffness = 1e5\nviscosity = 1e-3\n"
-        "[container]\nmin = 0 0\nmax = 0.4 0.3\n"
-        "[obstacle]\nmin = 0.1 0.1\nmax = 0.3 0.13\n";
-    const double m = 1000 * 0.01 * 0.01 / LATTICE_SUM_2D;
     char moving[1024], still[1024];
     sph_world *a, *b;
-    int n;
-    (void)state;
-    snprintf(moving, sizeof moving, "%svelocity = 0.5 0\nmove_until = 0.01\n"
-             "[particle]\nposition = 0.2 0.137\nvelocity = 0 0\n", BASE);
-    snprintf(still, sizeof still, "%s[particle]\nposition = 0.2 0.137\n"
-             "velocity = -0.5 0\n", BASE);
+    int n, c;
+    snprintf(moving, sizeof moving, "%svelocity = %s\nmove_until = 0.01\n"
+             "[particle]\nposition = %s\n", base, u, at);
+    snprintf(still, sizeof still, "%s[particle]\nposition = %s\n"
+             "velocity = %s\n", base, at, minus_u);
     a = make_world(moving, NULL, 0, 1);
     b = make_world(still, NULL, 0, 1);
+    if (m == 0) {
+        sph_stats s;
+        sph_world_stats(a, &s, sizeof s);
+        m = s.total_mass;
+    }
     for (n = 0; n < 5; n++) {
         double va0[3], vb0[3], va1[3], vb1[3], f[3], dt;
         sph_stats s;
@@ -143,15 +142,90 @@ static void test_galilean(void **state)
         dt = s.dt;
         sph_world_read(a, SPH_FLUID, SPH_FIELD_VELOCITY, va1, 3);
         sph_world_read(b, SPH_FLUID, SPH_FIELD_VELOCITY, vb1, 3);
-        assert_true(va1[0] - va0[0] > 0); /* dragged along +x */
-        assert_near(va1[0] - va0[0], vb1[0] - vb0[0],
-                    1e-9 * fabs(va1[0] - va0[0]));
-        assert_near(va1[1] - va0[1], vb1[1] - vb0[1],
-                    1e-9 * fabs(va1[0] - va0[0]));
-        assert_near(f[0], -m * (va1[0] - va0[0]) / dt, 1e-9 * fabs(f[0]));
+        assert_true(va1[axis] - va0[axis] > 0); /* dragged along U */
+        for (c = 0; c < 3; c++)
+            assert_near(va1[c] - va0[c], vb1[c] - vb0[c],
+                        1e-9 * fabs(va1[axis] - va0[axis]));
+        assert_near(f[axis], -m * (va1[axis] - va0[axis]) / dt,
+                    1e-9 * fabs(f[axis]));
     }
     sph_world_destroy(a);
     sph_world_destroy(b);
+}
+
+static void test_galilean(void **state)
+{
+    static const char *const BASE_2D =
+        "[simulation]\ndimension = 2\nspacing = 0.01\ntime_step = 1e-4\n"
+        "end_time = 1\ngravity = 0 0\n"
+        "[fluid]\ndensity = 1000\nstiffness = 1e5\nviscosity = 1e-3\n"
+        "[container]\nmin = 0 0\nmax = 0.4 0.3\n"
+        "[obstacle]\nmin = 0.1 0.1\nmax = 0.3 0.13\n";
+    static const char *const BASE_3D =
+        "[simulation]\ndimension = 3\nspacing = 0.01\ntime_step = 1e-4\n"
+        "end_time = 1\ngravity = 0 0 0\n"
+        "[fluid]\ndensity = 1000\nstiffness = 1e5\nviscosity = 1e-3\n"
+        "[container]\nmin = 0 0 0\nmax = 0.2 0.2 0.3\n"
+        "[obstacle]\nmin = 0.05 0.05 0.1\nmax = 0.15 0.08 0.2\n";
+    (void)state;
+    galilean(BASE_2D, "0.5 0", "-0.5 0", "0.2 0.137", 0,
+             1000 * 0.01 * 0.01 / LATTICE_SUM_2D);
+    galilean(BASE_3D, "0 0 0.5", "0 0 -0.5", "0.1 0.087 0.15", 2, 0);
+}
+
+/* In 3-D: a plunger sinking into a tank, with each solver: its particles
+** follow the path, no fluid is left inside it, iisph's compression stays
+** near its tolerance while it sinks (the wall's velocity in the source),
+** and 1 and 2 threads give the same bits. */
+static void test_plunger_3d(void **state)
+{
+    static const char *const TANK =
+        "[simulation]\ndimension = 3\nspacing = 0.01\ntime_step = 1e-3\n"
+        "adaptive = true\nend_time = 1\ngravity = 0 -9.81 0\n"
+        "[fluid]\ndensity = 1000\nstiffness = 1e5\nviscosity = 0.01\n"
+        "[container]\nmin = 0 0 0\nmax = 0.16 0.2 0.16\n"
+        "[fluid_block]\nmin = 0 0 0\nmax = 0.16 0.08 0.16\n"
+        "[obstacle]\nmin = 0.06 0.1 0.06\nmax = 0.1 0.18 0.1\n"
+        "velocity = 0 -0.2 0\nmove_until = 0.25\n";
+    static const char *const iisph[] = {"simulation.solver=iisph"};
+    int solver;
+    (void)state;
+    for (solver = 0; solver < 2; solver++) {
+        sph_world *w = make_world(TANK, iisph, solver, 2);
+        const int64_t nb = sph_world_count(w, SPH_BOUNDARY);
+        double *x0 = read_field(w, SPH_BOUNDARY, SPH_FIELD_POSITION);
+        double squeeze = 0, *x, *b;
+        int64_t i, n, inside = 0;
+        sph_stats s;
+        while (sph_world_time(w) < 0.3) {
+            assert_int_equal(sph_world_step(w), SPH_OK);
+            sph_world_stats(w, &s, sizeof s);
+            if (s.max_density_error > squeeze)
+                squeeze = s.max_density_error;
+        }
+        /* the plunger, 4 x 8 x 4 particles created last, 5 cm down */
+        b = read_field(w, SPH_BOUNDARY, SPH_FIELD_POSITION);
+        for (i = nb - 128; i < nb; i++)
+            assert_near(b[3 * i + 1], x0[3 * i + 1] - 0.05, 1e-12);
+        x = read_field(w, SPH_FLUID, SPH_FIELD_POSITION);
+        n = sph_world_count(w, SPH_FLUID);
+        for (i = 0; i < n; i++)
+            inside += x[3 * i] > 0.06 && x[3 * i] < 0.1 &&
+                      x[3 * i + 2] > 0.06 && x[3 * i + 2] < 0.1 &&
+                      x[3 * i + 1] > 0.05;
+        print_message("3-D plunger, %s: largest compression %.5f, %lld "
+                      "fluid particles inside\n",
+                      solver ? "iisph" : "wcsph", squeeze, (long long)inside);
+        assert_int_equal(inside, 0);
+        if (solver)
+            assert_true(squeeze < 0.002);
+        free(x0);
+        free(x);
+        free(b);
+        sph_world_destroy(w);
+        assert_true(run_hash(TANK, iisph, solver, 1, 60) ==
+                    run_hash(TANK, iisph, solver, 2, 60));
+    }
 }
 
 /* The plunger, settled after it stops: the water it displaced, (W - w)
@@ -243,6 +317,7 @@ int main(void)
         cmocka_unit_test(test_path),
         cmocka_unit_test(test_galilean),
         cmocka_unit_test(test_plunger),
+        cmocka_unit_test(test_plunger_3d),
         cmocka_unit_test(test_threads),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
