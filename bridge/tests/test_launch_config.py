@@ -50,6 +50,14 @@ def test_rviz_matches_the_node():
     assert walls["Topic"]["Reliability Policy"] == "Reliable"
     assert fluid["Channel Name"] in FIELD_NAMES
     assert manager["Global Options"]["Fixed Frame"] == "world"
+    # the first obstacle's wrench, with the cloud's QoS (it goes with each
+    # cloud): force and torque at the sph frame's origin, as the node
+    # sends them
+    wrench = displays["Obstacle 1 wrench"]
+    assert wrench["Class"] == "rviz_default_plugins/Wrench"
+    assert wrench["Topic"]["Value"] == "/" + d.wrench_topic.format(k=1)
+    for key in ("Reliability Policy", "Durability Policy"):
+        assert wrench["Topic"][key] == fluid["Topic"][key]
 
 
 def test_static_transform_turns_y_up_into_z_up():
