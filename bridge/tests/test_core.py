@@ -143,6 +143,27 @@ def test_dynamic_walls_boundary_with_each_state(hydro):
     mirrored.stop()
 
 
+def test_moving_obstacle_boundary_with_each_state(slab_tank):
+    """A slab that rises at 0.1 m/s: the boundary goes with each new
+    state, stamped as its cloud, with the slab where that state has it."""
+    core, sink = make(slab_tank, ["obstacle.velocity=0 0.1",
+                                  "obstacle.move_until=0.5"],
+                      steps_per_publish=7, threaded="never",
+                      publish_rate=1.0)
+    assert core.boundary_live
+    heights = []
+    for _ in range(3):
+        core.tick()
+        heights.append(core.world.positions(BOUNDARY)[-1, 1])
+    assert len(sink.boundaries) == len(sink.clouds) == 3
+    assert [b.header.stamp for b in sink.boundaries] == \
+        [c.header.stamp for c in sink.clouds]
+    for b, y in zip(sink.boundaries, heights):
+        assert unpack(b.data)["y"][-1] == np.float32(y)
+    assert heights[0] < heights[1] < heights[2]   # it rises
+    core.stop()
+
+
 def test_publish_clock_stamps_with_sim_time(hydro):
     """With publish_clock the clouds carry the simulation's time, handed to
     publish_time first; without it publish_time is never called."""
