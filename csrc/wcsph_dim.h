@@ -333,7 +333,8 @@ static SPH_ALWAYS_INLINE void NAME(force_body)(sph_world *w, int32_t blk,
                 const sph_real *restrict n0 = w->bn[0], *restrict n1 = w->bn[1];
                 const sph_real *restrict bc = w->bc, *restrict bd = w->bdepth;
                 const sph_real *restrict bpt = w->bpterm; /* dynamic */
-                const sph_real *restrict u0 = w->bv[0], *restrict u1 = w->bv[1];
+                const sph_real *restrict u0 = w->bv[0]; /* moving */
+                const sph_real *restrict u1 = w->bv[1];
 #if DIM == 3
                 const sph_real *restrict x2 = bx[2], *restrict n2 = w->bn[2];
                 const sph_real *restrict u2 = w->bv[2];
