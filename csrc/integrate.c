@@ -12,11 +12,11 @@ double sph__time_step(const sph_world *w)
     double nu_f = p->nu * p->visc_scale, nu_w = 2.0 * p->nu_b * p->visc_scale;
     double dt = p->dt, nu = nu_f > nu_w ? nu_f : nu_w, h = p->dx;
     double vmax = sqrt(w->v2_max), amax = sqrt(w->a2_max);
-    if (w->body_speed > vmax) /* a moving obstacle crosses h too */
-        vmax = w->body_speed;
     double cg = sqrt(w->head);
     if (!p->adaptive)
         return dt;
+    if (w->body_speed > vmax) /* a moving obstacle crosses h too */
+        vmax = w->body_speed;
     /* CFL: information may cross at most lambda h per step, at the flow
        speed and at the speed of sound; the force term bounds the step by
        lambda sqrt(h / a_max) (Koschier et al. 2022, sec. 3.2, eq. 13-14);
