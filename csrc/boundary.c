@@ -147,8 +147,7 @@ int sph__boundary_init(sph_world *w)
         return 0;
     memcpy(w->b0c, w->bc, (size_t)nb * sizeof(sph_real));
     memcpy(w->b0depth, w->bdepth, (size_t)nb * sizeof(sph_real));
-    sph__boundary_place(w);
-    return 1;
+    return 1; /* placed and binned by sph__world_rebin, which follows */
 }
 
 void sph__boundary_place(sph_world *w)

@@ -11,8 +11,9 @@
 #include "world.h"
 
 /* After sph__geometry_fill (the boundary in creation order, at t = 0):
-** keeps that state if a body moves, bins the boundary and computes its
-** volumes. Returns 0 when out of memory. */
+** bins the boundary and computes its volumes; if a body moves, keeps that
+** state instead, for sph__boundary_place (sph__world_rebin) to place and
+** bin. Returns 0 when out of memory. */
 SPH_INTERNAL int sph__boundary_init(sph_world *w);
 /* Moves the boundary to w->time and bins it again, when a body moves;
 ** otherwise does nothing. */

@@ -440,11 +440,13 @@ static void NAME(body_force)(const sph_world *w, int64_t lo, int64_t hi,
     for (b = 0; b < w->nb; b++) {
         const sph_real bd = w->bdepth[b];
         const sph_real bpt = p->dynamic_wall ? w->bpterm[b] : 0;
-        sph_real nrm[3] = {0, 0, 0};
+        sph_real nrm[3] = {0, 0, 0}, ub[3] = {0, 0, 0};
         sph_real fb[3] = {0, 0, 0};
         int32_t c;
         if (w->bid[b] < lo || w->bid[b] >= hi)
             continue;
+        for (a = 0; w->bv[0] && a < DIM; a++) /* a moving body's velocity */
+            ub[a] = w->bv[a][b];
         c = sph__grid_cell(g, bx, b);
         if (c != cell) {
             cell = c;
@@ -464,7 +466,7 @@ static void NAME(body_force)(const sph_world *w, int64_t lo, int64_t hi,
                 for (a = 0; a < DIM; a++) {
                     d[a] = x[a][i] - pb[a];
                     r2 += d[a] * d[a];
-                    dv += (w->bv[0] ? v[a][i] - w->bv[a][b] : v[a][i]) * d[a];
+                    dv += (v[a][i] - ub[a]) * d[a];
                     di += nrm[a] * d[a];
                 }
                 if (!(r2 > 0 && r2 < four_h2))

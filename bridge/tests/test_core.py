@@ -102,23 +102,32 @@ def test_steps_per_publish_and_boundary_once(hydro):
     core.stop()
 
 
+def live_boundary_ticks(scene, overrides, read):
+    """A core whose boundary is live, ticked 3 times: a boundary went with
+    each cloud, stamped as it; returns the core, its sink and read(world)
+    of each published state."""
+    core, sink = make(scene, overrides, steps_per_publish=7,
+                      threaded="never", publish_rate=1.0)
+    assert core.boundary_live
+    values = []
+    for _ in range(3):
+        core.tick()
+        values.append(read(core.world))
+    assert len(sink.boundaries) == len(sink.clouds) == 3
+    assert [b.header.stamp for b in sink.boundaries] == \
+        [c.header.stamp for c in sink.clouds]
+    return core, sink, values
+
+
 def test_dynamic_walls_boundary_with_each_state(hydro):
     """With dynamic walls the boundary particles' density and pressure
     change with the fluid: the boundary goes with each new state, stamped
     as its fluid cloud, holding that state's values; not again while
     paused (the latched one is still the newest); after a reset the new
     world's. Mirrored walls: once per world (the test above)."""
-    core, sink = make(hydro, ["fluid.boundary_pressure=dynamic"],
-                      steps_per_publish=7, threaded="never",
-                      publish_rate=1.0)
-    assert core.boundary_live
-    pressures = []
-    for _ in range(3):
-        core.tick()
-        pressures.append(core.world.pressures(BOUNDARY))
-    assert len(sink.boundaries) == len(sink.clouds) == 3
-    assert [b.header.stamp for b in sink.boundaries] == \
-        [c.header.stamp for c in sink.clouds]
+    core, sink, pressures = live_boundary_ticks(
+        hydro, ["fluid.boundary_pressure=dynamic"],
+        lambda w: w.pressures(BOUNDARY))
     for b, p in zip(sink.boundaries, pressures):
         pts = unpack(b.data)
         assert len(pts) == core.world.boundary_count
@@ -146,18 +155,9 @@ def test_dynamic_walls_boundary_with_each_state(hydro):
 def test_moving_obstacle_boundary_with_each_state(slab_tank):
     """A slab that rises at 0.1 m/s: the boundary goes with each new
     state, stamped as its cloud, with the slab where that state has it."""
-    core, sink = make(slab_tank, ["obstacle.velocity=0 0.1",
-                                  "obstacle.move_until=0.5"],
-                      steps_per_publish=7, threaded="never",
-                      publish_rate=1.0)
-    assert core.boundary_live
-    heights = []
-    for _ in range(3):
-        core.tick()
-        heights.append(core.world.positions(BOUNDARY)[-1, 1])
-    assert len(sink.boundaries) == len(sink.clouds) == 3
-    assert [b.header.stamp for b in sink.boundaries] == \
-        [c.header.stamp for c in sink.clouds]
+    core, sink, heights = live_boundary_ticks(
+        slab_tank, ["obstacle.velocity=0 0.1", "obstacle.move_until=0.5"],
+        lambda w: w.positions(BOUNDARY)[-1, 1])
     for b, y in zip(sink.boundaries, heights):
         assert unpack(b.data)["y"][-1] == np.float32(y)
     assert heights[0] < heights[1] < heights[2]   # it rises

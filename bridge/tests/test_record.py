@@ -85,18 +85,26 @@ def test_mcap_reader(bag):
             assert [f.name for f in decoded.fields][:3] == ["x", "y", "z"]
 
 
+def boundary_with_each_cloud(scene, tmp_path, overrides):
+    """Records the scene with the overrides; checks that a boundary
+    message goes beside each cloud, at its timestamp, and returns them
+    as (timestamp, message)."""
+    n = record(scene, tmp_path / "bag", steps=STEPS, every=EVERY,
+               overrides=overrides)
+    got = messages_by_topic(tmp_path / "bag")
+    clouds, walls = got["/sph/particles"], got["/sph/boundary"]
+    assert len(clouds) == len(walls) == n == STEPS // EVERY + 1
+    assert [t for t, _ in walls] == [t for t, _ in clouds]
+    return walls
+
+
 def test_dynamic_walls_boundary_with_each_cloud(hydro, tmp_path):
     """Dynamic walls: a boundary message beside each cloud, at its
     timestamp, holding the boundary pressures of that step (as a world
     stepped the same way gives them)."""
     from sph_bridge.binding import BOUNDARY, World
     dyn = ["fluid.boundary_pressure=dynamic"]
-    n = record(hydro, tmp_path / "bag", steps=STEPS, every=EVERY,
-               overrides=dyn)
-    got = messages_by_topic(tmp_path / "bag")
-    clouds, walls = got["/sph/particles"], got["/sph/boundary"]
-    assert len(clouds) == len(walls) == n == STEPS // EVERY + 1
-    assert [t for t, _ in walls] == [t for t, _ in clouds]
+    walls = boundary_with_each_cloud(hydro, tmp_path, dyn)
     with World(hydro, overrides=dyn) as w:
         want = [w.pressures(BOUNDARY)]
         for _ in range(STEPS // EVERY):
@@ -174,12 +182,7 @@ def test_moving_obstacle_boundary_with_each_cloud(slab_tank, tmp_path):
     slab's x0 + u t at each cloud's time (the walls' points stay)."""
     from sph_bridge.binding import BOUNDARY, World
     lift = ["obstacle.velocity=0 0.1", "obstacle.move_until=0.5"]
-    n = record(slab_tank, tmp_path / "bag", steps=STEPS, every=EVERY,
-               overrides=lift)
-    got = messages_by_topic(tmp_path / "bag")
-    clouds, walls = got["/sph/particles"], got["/sph/boundary"]
-    assert len(clouds) == len(walls) == n == STEPS // EVERY + 1
-    assert [t for t, _ in walls] == [t for t, _ in clouds]
+    walls = boundary_with_each_cloud(slab_tank, tmp_path, lift)
     with World(slab_tank, overrides=lift) as w:
         assert w.boundary_live
         assert np.array_equal(w.body_velocity(1), [0, 0.1, 0])
