@@ -14,8 +14,8 @@ int32_t sph_world_body_count(const sph_world *w)
                : 0;
 }
 
-/* The checks both calls share: a usable world, an output, a body. */
-static int32_t check_body(sph_world *w, int32_t body, const double *out,
+/* The checks the calls share: a usable world, an output, a body. */
+static int32_t check_body(sph_world *w, int32_t body, const void *out,
                           const char *fn, const char *what)
 {
     if (!w)
@@ -55,5 +55,14 @@ int32_t sph_world_body_velocity(sph_world *w, int32_t body,
     sph__body_velocity(w, body, w->time, velocity);
     if (w->p.dim == 2)
         velocity[2] = 0.0;
+    return SPH_OK;
+}
+
+int32_t sph_world_body_moves(sph_world *w, int32_t body, int32_t *moves)
+{
+    int32_t rc = check_body(w, body, moves, "sph_world_body_moves", "moves");
+    if (rc != SPH_OK)
+        return rc;
+    *moves = sph__body_moves(w, body, w->time);
     return SPH_OK;
 }

@@ -4,7 +4,9 @@
 **
 ** An obstacle with a velocity u translates rigidly, x_b(t) = x_b(0) +
 ** u min(t, t_stop), wrapping on periodic axes, with velocity u before
-** t_stop and 0 after. Its faces move with it (c = n.x_face), and the
+** t_stop and 0 after; one with an amplitude A and a period P also
+** oscillates, adding A sin(2 pi t / P) (a piston wave maker, e.g.). With
+** a start time t_from both begin then, t measured from it. Its faces move with it (c = n.x_face), and the
 ** volumes V_b (Akinci et al. 2012, eq. 4) and, for dynamic walls, the
 ** walls' share of rho_b follow the new neighbourhoods. The fluid feels the
 ** wall's velocity through the no-slip term (wcsph.c, sph_wall_pair) and
@@ -16,36 +18,62 @@
 #include <math.h>
 #include <string.h>
 
+/* Displacement d and velocity v of body k at time t: at rest before
+** t_from; then the translation u (min(t, t_stop) - t_from) and the
+** oscillation A sin(omega (t - t_from)), omega = 2 pi / period, whose
+** velocity is A omega cos(omega (t - t_from)). */
+static void motion(const sph_world *w, int32_t body, double t, double d[3],
+                   double v[3])
+{
+    const sph_scene_box *o =
+        body > 0 ? &w->scene.obstacles[body - 1] : NULL;
+    double tau, s = 0.0, c = 0.0, omega = 0.0;
+    int32_t a;
+    if (!o || t < o->move_from) {
+        for (a = 0; a < 3; a++)
+            d[a] = v[a] = 0.0;
+        return;
+    }
+    tau = (t < o->move_until ? t : o->move_until) - o->move_from;
+    if (tau < 0.0) /* no translation: move_until is 0 */
+        tau = 0.0;
+    if (o->period > 0.0) {
+        omega = 2.0 * SPH_PI / o->period;
+        s = sin(omega * (t - o->move_from));
+        c = cos(omega * (t - o->move_from));
+    }
+    for (a = 0; a < 3; a++) {
+        d[a] = o->velocity[a] * tau + o->amplitude[a] * s;
+        v[a] = (t < o->move_until ? o->velocity[a] : 0.0) +
+               o->amplitude[a] * omega * c;
+    }
+}
+
 void sph__body_velocity(const sph_world *w, int32_t body, double t,
                         double v[3])
 {
-    const sph_scene_box *o =
-        body > 0 ? &w->scene.obstacles[body - 1] : NULL;
-    int32_t a;
-    for (a = 0; a < 3; a++)
-        v[a] = (o && t < o->move_until) ? o->velocity[a] : 0.0;
+    double d[3];
+    motion(w, body, t, d, v);
 }
 
-/* Displacement of body k at time t. */
-static void displacement(const sph_world *w, int32_t body, double t,
-                         double d[3])
+int sph__body_moves(const sph_world *w, int32_t body, double t)
 {
     const sph_scene_box *o =
         body > 0 ? &w->scene.obstacles[body - 1] : NULL;
-    double tau = o ? (t < o->move_until ? t : o->move_until) : 0.0;
     int32_t a;
-    for (a = 0; a < 3; a++)
-        d[a] = o ? o->velocity[a] * tau : 0.0;
+    for (a = 0; o && a < w->p.dim; a++)
+        if ((o->velocity[a] != 0.0 && t < o->move_until) ||
+            (o->amplitude[a] != 0.0 && o->period > 0.0))
+            return 1;
+    return 0;
 }
 
 static int any_body_moves(const sph_world *w)
 {
-    int32_t k, a;
+    int32_t k;
     for (k = 1; k < w->nbodies; k++)
-        for (a = 0; a < w->p.dim; a++)
-            if (w->scene.obstacles[k - 1].velocity[a] != 0.0 &&
-                w->scene.obstacles[k - 1].move_until > 0.0)
-                return 1;
+        if (sph__body_moves(w, k, 0.0))
+            return 1;
     return 0;
 }
 
@@ -60,8 +88,7 @@ static void move(sph_world *w)
     for (k = 0; k < w->nbodies; k++) {
         double d[3], u[3], u2 = 0.0;
         int64_t i;
-        displacement(w, k, w->time, d);
-        sph__body_velocity(w, k, w->time, u);
+        motion(w, k, w->time, d, u);
         for (a = 0; a < dim; a++)
             u2 += u[a] * u[a];
         if (sqrt(u2) > w->body_speed)

@@ -1,7 +1,7 @@
 /*
 ** boundary.h - placing the boundary particles. Fixed walls are binned by
-** cell once; while an obstacle moves (obstacle.velocity, up to
-** obstacle.move_until) the boundary is moved to the current time from its
+** cell once; while an obstacle moves (obstacle.velocity up to
+** obstacle.move_until, obstacle.amplitude) the boundary is moved to the current time from its
 ** initial state and binned again each step, so where it is depends on the
 ** time alone (restarts and thread counts give the same bits).
 */
@@ -18,6 +18,9 @@ SPH_INTERNAL int sph__boundary_init(sph_world *w);
 /* Moves the boundary to w->time and bins it again, when a body moves;
 ** otherwise does nothing. */
 SPH_INTERNAL void sph__boundary_place(sph_world *w);
+/* Whether body k moves at time t or will later: a translation not yet
+** over, or an oscillation (0 for the container's walls). */
+SPH_INTERNAL int sph__body_moves(const sph_world *w, int32_t body, double t);
 /* Velocity of body k at time t [m/s] (0 for the container's walls). */
 SPH_INTERNAL void sph__body_velocity(const sph_world *w, int32_t body,
                                      double t, double v[3]);

@@ -97,6 +97,12 @@ static uint64_t boundary_hash(const sph_world *w)
         const sph_scene_box *o = &w->scene.obstacles[k];
         h = fnv(h, o->velocity, sizeof o->velocity);
         h = fnv(h, &o->move_until, sizeof o->move_until);
+        if (o->period > 0.0 || o->move_from > 0.0) {
+            /* keys after 1.5.0: its checkpoints hash only the above */
+            h = fnv(h, &o->move_from, sizeof o->move_from);
+            h = fnv(h, o->amplitude, sizeof o->amplitude);
+            h = fnv(h, &o->period, sizeof o->period);
+        }
     }
     return h;
 }

@@ -151,13 +151,26 @@ static const key_spec KEYS[] = {
     {"obstacle", "max", KT_VECTOR, NULL, 0, 0, 0, 0, "inside the walls", "m",
      "Upper corner of the box (at least one spacing thick).", BOX(max)},
     {"obstacle", "velocity", KT_VECTOR, "0 0 0", 0, 0, 0, 0, "any", "m/s",
-     "Velocity at which the box translates from t = 0 to move_until, a "
-     "prescribed motion the fluid does not change; it then stays put.",
+     "Velocity at which the box translates from move_from to move_until, "
+     "a prescribed motion the fluid does not change; it then stays put.",
      BOX(velocity)},
+    {"obstacle", "move_from", KT_NUMBER, "0", 0, INF, 0, 0, ">= 0", "s",
+     "Time before which the box rests (to let the fluid settle, e.g.); "
+     "its translation and oscillation start then.", BOX(move_from)},
     {"obstacle", "move_until", KT_NUMBER, "0", 0, INF, 0, 0, ">= 0", "s",
-     "Time at which the box stops; needed with a velocity. The moved box "
-     "must stay inside the walls (on periodic axes it wraps).",
+     "Time at which the box stops; needed with a velocity, after "
+     "move_from. The moved box must stay inside the walls (on periodic "
+     "axes it wraps).",
      BOX(move_until)},
+    {"obstacle", "amplitude", KT_VECTOR, "0 0 0", 0, 0, 0, 0, "any", "m",
+     "Amplitude A of an oscillation the box adds to its translation, "
+     "A sin(2 pi (t - move_from) / period) from move_from to the end of "
+     "the run (a piston wave maker, e.g.); it starts from its place at "
+     "rest with velocity 2 pi A / period. The swept box must stay inside "
+     "the walls.",
+     BOX(amplitude)},
+    {"obstacle", "period", KT_NUMBER, "0", 0, INF, 0, 0, ">= 0", "s",
+     "Period of the oscillation; needed with an amplitude.", BOX(period)},
 
     {"output", "frame_interval", KT_NUMBER, "0.02", 0, INF, 0, 0, ">= 0", "s",
      "Simulated time between VTK frames; 0 = first and last frame only.",
@@ -169,6 +182,13 @@ static const key_spec KEYS[] = {
 };
 
 #define KEY_COUNT ((int32_t)(sizeof KEYS / sizeof KEYS[0]))
+/* sph_scene.numbers holds a value per key: the table must fit (C99 has
+** no static_assert; a negative array size stops the build) */
+typedef char sph__keys_fit_numbers
+    [sizeof KEYS / sizeof KEYS[0] <=
+             sizeof ((sph_scene *)0)->numbers / sizeof(double)
+         ? 1
+         : -1];
 
 typedef struct section_spec {
     const char *name;
@@ -572,24 +592,41 @@ static int boxes_overlap(const sph_scene_box *p, const sph_scene_box *q,
     return 1;
 }
 
-/* A moving obstacle: its velocity needs a stop time, and the box where it
-** stops (the path between is then inside too, both boxes being) must stay
+/* A moving obstacle: its velocity needs a stop time and its amplitude a
+** period; the box where it stops (the path between is then inside too,
+** both boxes being), and that box swept by the oscillation, must stay
 ** inside the walls, except along periodic axes, where it wraps. */
 static int32_t check_motion(const sph_scene *s, const sph_scene_box *b,
                             const double *lo, const double *hi,
                             sph_error *err)
 {
-    int32_t a, moves = 0;
+    int32_t a, moves = 0, swings = 0;
     double tol = GEO_EPS * s->spacing;
-    for (a = 0; a < s->dimension; a++)
+    for (a = 0; a < s->dimension; a++) {
         moves |= b->velocity[a] != 0.0;
+        swings |= b->amplitude[a] != 0.0;
+    }
     if (moves && !(b->move_until > 0.0))
         return sph__fail(err, SPH_ERROR_MISSING,
                          "%s: obstacle.move_until: needed with "
                          "obstacle.velocity (the time at which the box "
                          "stops)", b->where);
-    for (a = 0; moves && a < s->dimension; a++) {
-        double d = b->velocity[a] * b->move_until;
+    if (moves && !(b->move_until > b->move_from))
+        return sph__fail(err, SPH_ERROR_RANGE,
+                         "%s: obstacle.move_until: %g s is not after "
+                         "obstacle.move_from, %g s", b->where,
+                         b->move_until, b->move_from);
+    if (swings && !(b->period > 0.0))
+        return sph__fail(err, SPH_ERROR_MISSING,
+                         "%s: obstacle.period: needed with "
+                         "obstacle.amplitude (the period of the "
+                         "oscillation)", b->where);
+    for (a = 0; a < s->dimension; a++) {
+        double d =
+            moves ? b->velocity[a] * (b->move_until - b->move_from) : 0.0;
+        double amp = swings ? fabs(b->amplitude[a]) : 0.0;
+        double lo_d = (d < 0.0 ? d : 0.0) - amp;
+        double hi_d = (d > 0.0 ? d : 0.0) + amp;
         if (s->periodic[a])
             continue;
         if (!isfinite(d) || b->min[a] + d < lo[a] - tol ||
@@ -600,6 +637,13 @@ static int32_t check_motion(const sph_scene *s, const sph_scene_box *b,
                              "container's walls [%g, %g]", b->where,
                              b->move_until, b->min[a] + d, b->max[a] + d,
                              AXIS[a], lo[a], hi[a]);
+        if (!isfinite(amp) || b->min[a] + lo_d < lo[a] - tol ||
+            b->max[a] + hi_d > hi[a] + tol)
+            return sph__fail(err, SPH_ERROR_RANGE,
+                             "%s: obstacle.amplitude: the box swings over "
+                             "[%g, %g] along %c, outside the container's "
+                             "walls [%g, %g]", b->where, b->min[a] + lo_d,
+                             b->max[a] + hi_d, AXIS[a], lo[a], hi[a]);
     }
     return SPH_OK;
 }

@@ -19,7 +19,11 @@ typedef struct sph_scene_box {
     double min[3], max[3];  /* m */
     double velocity[3];     /* m/s: a fluid block's initial velocity, an
                                obstacle's while it moves */
-    double move_until;      /* s: an obstacle moves over [0, move_until) */
+    double move_from;       /* s: an obstacle rests before move_from */
+    double move_until;      /* s: and translates over [move_from,
+                               move_until) */
+    double amplitude[3];    /* m: an obstacle's oscillation, A sin(2 pi t/P) */
+    double period;          /* s: P; 0 with no oscillation */
     char where[SPH_WHERE_SIZE]; /* location of the section, for messages */
 } sph_scene_box;
 

@@ -50,9 +50,9 @@ extern "C" {
 #endif
 
 #define SPH_VERSION_MAJOR 1
-#define SPH_VERSION_MINOR 5
+#define SPH_VERSION_MINOR 6
 #define SPH_VERSION_PATCH 0
-#define SPH_VERSION_STRING "1.5.0"
+#define SPH_VERSION_STRING "1.6.0"
 /* MAJOR * 10000 + MINOR * 100 + PATCH; compare with sph_version(). */
 #define SPH_VERSION_NUMBER \
     (SPH_VERSION_MAJOR * 10000 + SPH_VERSION_MINOR * 100 + SPH_VERSION_PATCH)
@@ -264,13 +264,26 @@ SPH_API int32_t sph_world_body_force(sph_world *w, int32_t body,
                                      double force[3], double torque[3]);
 /*
 ** The velocity [m/s] of a body now: an obstacle's obstacle.velocity
-** before its obstacle.move_until, else 0 (the container never moves);
+** from its obstacle.move_from to its obstacle.move_until (else 0), plus,
+** with an obstacle.amplitude A and obstacle.period P, its oscillation's
+** A (2 pi / P) cos(2 pi (t - move_from) / P) from move_from on (0
+** before); the container never moves;
 ** velocity[2] = 0 in 2-D. A moving obstacle translates as the scene
 ** prescribes, whatever the fluid does. SPH_ERROR_ARGUMENT for a body out
 ** of range.
 */
 SPH_API int32_t sph_world_body_velocity(sph_world *w, int32_t body,
                                         double velocity[3]);
+/*
+** Whether a body moves now or will later (since 1.6.0): *moves = 1 for an
+** obstacle with an obstacle.velocity before its obstacle.move_until
+** (also while it waits for its obstacle.move_from) or with an
+** obstacle.amplitude, else 0, the container always 0. An output that
+** sends the boundary once can ask this to send it with every state
+** instead. SPH_ERROR_ARGUMENT for a body out of range or moves NULL.
+*/
+SPH_API int32_t sph_world_body_moves(sph_world *w, int32_t body,
+                                     int32_t *moves);
 
 /* Wall-clock time spent per phase since creation (not simulated data: it
 ** differs from run to run). */

@@ -1,7 +1,8 @@
 /*
-** test_body_motion.c - obstacles that move (obstacle.velocity up to
-** obstacle.move_until): the scene's checks, the prescribed path and
-** velocity, Galilean invariance of the wall friction (2-D and 3-D), the
+** test_body_motion.c - obstacles that move (obstacle.velocity from
+** obstacle.move_from to obstacle.move_until, obstacle.amplitude and
+** obstacle.period): the scene's checks, the prescribed path and
+** velocity (a translation, and one with an oscillation after a rest), Galilean invariance of the wall friction (2-D and 3-D), the
 ** fluid a plunger displaces (level and lift by hand; a 3-D plunger with
 ** each solver), and bit-identical results for any thread count. Couette flow under a moving lid is validation case 3
 ** (tests/validation, and its fast form in test_validation_fast.py).
@@ -55,10 +56,61 @@ static void test_scene_checks(void **state)
                  "obstacle.move_until: at t = 0.8 s the box has moved to "
                  "[-0.04, 0.06] along y, outside the container's walls "
                  "[-0.01, 0.26]");
+    /* a stop time before the start: refused */
+    snprintf(text, sizeof text, "%smove_from = 0.4\n", PLUNGER);
+    expect_error(text, SPH_ERROR_RANGE,
+                 "test.ini:18: obstacle.move_until: 0.3 s is not after "
+                 "obstacle.move_from, 0.4 s");
+    /* an amplitude without a period */
+    snprintf(text, sizeof text, "%samplitude = 0.01 0\n", PLUNGER);
+    expect_error(text, SPH_ERROR_MISSING,
+                 "test.ini:18: obstacle.period: needed with "
+                 "obstacle.amplitude");
+    /* swinging 0.09 m along x takes the box (0.08 to 0.12) to [-0.01,
+       0.21], through both side walls (2 layers, to -0.01 and 0.21 m,
+       outside the tolerance): 0.085 m stays inside */
+    snprintf(text, sizeof text, "%samplitude = 0.0901 0\nperiod = 1\n",
+             PLUNGER);
+    expect_error(text, SPH_ERROR_RANGE,
+                 "obstacle.amplitude: the box swings over [-0.0101, "
+                 "0.2101] along x, outside the container's walls [-0.01, "
+                 "0.21]");
+    snprintf(text, sizeof text, "%samplitude = 0.085 0\nperiod = 1\n",
+             PLUNGER);
+    sph_world_destroy(make_world(text, NULL, 0, 1));
     /* a stop time alone moves nothing and is fine */
     snprintf(text, sizeof text, "%.*smove_until = 5\n",
              (int)(strstr(PLUNGER, "velocity") - PLUNGER), PLUNGER);
     sph_world_destroy(make_world(text, NULL, 0, 1));
+}
+
+/* The boundary now against the plunger's prescribed displacement dy and
+** velocity vy along y (its 8 x 20 particles, created after the walls,
+** which stay at x0 and at rest); body 1's velocity, and whether it
+** moves now or later. */
+static void check_placed(sph_world *w, const double *x0, double dy,
+                         double vy, int32_t moving)
+{
+    const int64_t nb = sph_world_count(w, SPH_BOUNDARY);
+    double *x = read_field(w, SPH_BOUNDARY, SPH_FIELD_POSITION);
+    double *v = read_field(w, SPH_BOUNDARY, SPH_FIELD_VELOCITY);
+    double u[3];
+    int32_t moves = -1;
+    int64_t i;
+    for (i = 0; i < nb; i++) {
+        const int plunger = i >= nb - 160;
+        assert_near(x[3 * i], x0[3 * i], 0.0);
+        assert_near(x[3 * i + 1], x0[3 * i + 1] + (plunger ? dy : 0.0),
+                    1e-15);
+        assert_true(v[3 * i] == 0);
+        assert_near(v[3 * i + 1], plunger ? vy : 0.0, 1e-14);
+    }
+    assert_int_equal(sph_world_body_velocity(w, 1, u), SPH_OK);
+    assert_near(u[1], vy, 1e-14);
+    assert_int_equal(sph_world_body_moves(w, 1, &moves), SPH_OK);
+    assert_int_equal(moves, moving);
+    free(x);
+    free(v);
 }
 
 /* Where the plunger's particles are: x0 + u min(t, 0.3 s), read at
@@ -67,11 +119,10 @@ static void test_scene_checks(void **state)
 static void test_path(void **state)
 {
     sph_world *w = make_world(PLUNGER, NULL, 0, 2);
-    const int64_t nb = sph_world_count(w, SPH_BOUNDARY);
     double *x0 = read_field(w, SPH_BOUNDARY, SPH_FIELD_POSITION);
     double u[3];
-    int64_t i, moved = 0;
-    int checks = 0;
+    int32_t moves = -1;
+    int checks = 0, moved = 0, i;
     (void)state;
     assert_int_equal(sph_world_body_count(w), 2);
     assert_int_equal(sph_world_body_velocity(w, 1, u), SPH_OK);
@@ -80,30 +131,56 @@ static void test_path(void **state)
     assert_true(u[0] == 0 && u[1] == 0 && u[2] == 0);
     assert_int_equal(sph_world_body_velocity(w, 2, u), SPH_ERROR_ARGUMENT);
     assert_int_equal(sph_world_body_velocity(w, 1, NULL), SPH_ERROR_ARGUMENT);
+    assert_int_equal(sph_world_body_moves(w, 0, &moves), SPH_OK);
+    assert_int_equal(moves, 0); /* the container */
+    assert_int_equal(sph_world_body_moves(w, 2, &moves), SPH_ERROR_ARGUMENT);
+    assert_int_equal(sph_world_body_moves(w, 1, NULL), SPH_ERROR_ARGUMENT);
     while (sph_world_time(w) < 0.5) {
         const double t = sph_world_time(w);
         const double dy = -0.2 * (t < 0.3 ? t : 0.3);
-        double *x = read_field(w, SPH_BOUNDARY, SPH_FIELD_POSITION);
-        double *v = read_field(w, SPH_BOUNDARY, SPH_FIELD_VELOCITY);
-        /* the plunger: 8 x 20 particles, created after the walls */
-        for (i = 0; i < nb; i++) {
-            const int plunger = i >= nb - 160;
-            assert_near(x[3 * i], x0[3 * i], 0.0);
-            assert_near(x[3 * i + 1], x0[3 * i + 1] + (plunger ? dy : 0.0),
-                        1e-15);
-            assert_true(v[3 * i] == 0);
-            assert_true(v[3 * i + 1] == (plunger && t < 0.3 ? -0.2 : 0.0));
-            moved += plunger && dy != 0;
-        }
-        assert_int_equal(sph_world_body_velocity(w, 1, u), SPH_OK);
-        assert_true(u[1] == (t < 0.3 ? -0.2 : 0.0));
-        free(x);
-        free(v);
+        check_placed(w, x0, dy, t < 0.3 ? -0.2 : 0.0, t < 0.3);
+        moved += dy != 0;
         checks++;
         for (i = 0; i < 97; i++)
             assert_int_equal(sph_world_step(w), SPH_OK);
     }
     assert_true(checks > 5 && moved > 0);
+    free(x0);
+    sph_world_destroy(w);
+}
+
+/* The plunger rests until t0 = 0.05 s, then sinks at 0.2 m/s until 0.3 s
+** and swings along y with amplitude 1 cm and period 0.2 s, for the run:
+** y = y0 - 0.2 (min(t, 0.3) - t0) + 0.01 sin(2 pi (t - t0) / 0.2) from t0
+** on, velocity -0.2 [t < 0.3] + 0.01 (2 pi / 0.2) cos(...); it moves
+** later while it rests, and swings on after 0.3 s. */
+static void test_oscillation(void **state)
+{
+    char text[1024];
+    sph_world *w;
+    double *x0;
+    int checks = 0, before = 0, i;
+    (void)state;
+    snprintf(text, sizeof text, "%smove_from = 0.05\namplitude = 0 0.01\n"
+             "period = 0.2\n", PLUNGER);
+    w = make_world(text, NULL, 0, 2);
+    x0 = read_field(w, SPH_BOUNDARY, SPH_FIELD_POSITION);
+    while (sph_world_time(w) < 0.6) {
+        const double t = sph_world_time(w), t0 = 0.05;
+        const double om = 2.0 * 3.14159265358979323846 / 0.2;
+        const double dy = t < t0 ? 0.0
+                                 : -0.2 * ((t < 0.3 ? t : 0.3) - t0) +
+                                       0.01 * sin(om * (t - t0));
+        const double vy = t < t0 ? 0.0
+                                 : (t < 0.3 ? -0.2 : 0.0) +
+                                       0.01 * om * cos(om * (t - t0));
+        check_placed(w, x0, dy, vy, 1);
+        before += t < t0;
+        checks++;
+        for (i = 0; i < 23; i++)
+            assert_int_equal(sph_world_step(w), SPH_OK);
+    }
+    assert_true(checks > 20 && before > 1);
     free(x0);
     sph_world_destroy(w);
 }
@@ -308,6 +385,13 @@ static void test_threads(void **state)
                 run_hash(PLUNGER, dyn, 1, 2, 400));
     assert_true(run_hash(PLUNGER, iisph, 1, 1, 150) ==
                 run_hash(PLUNGER, iisph, 1, 2, 150));
+    {
+        char text[1024];
+        snprintf(text, sizeof text, "%samplitude = 0.01 0.01\n"
+                 "period = 0.1\n", PLUNGER);
+        assert_true(run_hash(text, NULL, 0, 1, 400) ==
+                    run_hash(text, NULL, 0, 2, 400));
+    }
 }
 
 int main(void)
@@ -315,6 +399,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_scene_checks),
         cmocka_unit_test(test_path),
+        cmocka_unit_test(test_oscillation),
         cmocka_unit_test(test_galilean),
         cmocka_unit_test(test_plunger),
         cmocka_unit_test(test_plunger_3d),

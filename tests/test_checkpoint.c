@@ -112,9 +112,9 @@ static void test_continue_periodic_and_3d(void **state)
 }
 
 /* Moving obstacles are placed from the time alone: a gate lifting out of
-** the dam (each solver), and a block crossing the periodic x of the
-** channel (its particles, at x = 0.09 m, wrap at 0.1 m in the second
-** half). */
+** the dam (each solver), a block crossing the periodic x of the channel
+** (its particles, at x = 0.09 m, wrap at 0.1 m in the second half), and
+** the gate swinging in the dam after a rest. */
 static void test_continue_moving(void **state)
 {
     static const char *const gate[] = {
@@ -131,6 +131,15 @@ static void test_continue_moving(void **state)
     static const char *const faster[] = {
         "obstacle.min=0.1 0", "obstacle.max=0.12 0.17",
         "obstacle.velocity=0 2", "obstacle.move_until=0.01"};
+    /* the gate swinging along x from t = 5 ms, a 50 ms period */
+    static const char *const swing[] = {
+        "obstacle.min=0.1 0", "obstacle.max=0.12 0.17",
+        "obstacle.amplitude=0.004 0", "obstacle.period=0.05",
+        "obstacle.move_from=0.005"};
+    static const char *const swing_later[] = {
+        "obstacle.min=0.1 0", "obstacle.max=0.12 0.17",
+        "obstacle.amplitude=0.004 0", "obstacle.period=0.05",
+        "obstacle.move_from=0.006"};
     char dam[512], channel[512];
     sph_world *w;
     (void)state;
@@ -144,6 +153,12 @@ static void test_continue_moving(void **state)
     sph_world_destroy(w);
     check_continuation(dam, gate_iisph, 7, 10, 10);
     check_continuation(channel, block, 4, 40, 40);
+    check_continuation(dam, swing, 5, 50, 50);
+    /* the same swing started 1 ms later: another motion, refused */
+    w = make_world(dam, swing_later, 5, 1);
+    assert_int_equal(sph_world_restore(w, FILE_A), SPH_ERROR_VALUE);
+    assert_non_null(strstr(sph_world_errmsg(w), "walls or obstacles differ"));
+    sph_world_destroy(w);
 }
 
 /* A restart may run longer: end_time and threads are not in the file. */

@@ -269,7 +269,8 @@ static void test_cli_boundary_frames(void **state)
 }
 
 /* A moving obstacle: the boundary goes with each frame too, and the
-** frames differ where the slab has moved (0.5 m/s for 8 ms: 4 mm). */
+** frames differ where the slab has moved (0.5 m/s for 8 ms: 4 mm); also
+** for one that waits before it moves. */
 static void test_cli_moving_frames(void **state)
 {
     char *first, *last;
@@ -284,6 +285,25 @@ static void test_cli_moving_frames(void **state)
     first = slurp_out("moving/boundary_000000.vtp", &n0);
     last = slurp_out("moving/boundary_000004.vtp", &n4);
     assert_non_null(first);
+    assert_non_null(last);
+    assert_true(n0 != n4 || memcmp(first, last, n0) != 0);
+    free(first);
+    free(last);
+    /* one that rests until 4 ms, then swings (2 mm, a 16 ms period): the
+       boundary goes with each frame from the start, the same until it
+       moves, and then not */
+    assert_int_equal(run_slabs(40, "--set 'obstacle[0].amplitude=0.002 0' "
+                                   "--set obstacle[0].period=0.016 "
+                                   "--set obstacle[0].move_from=0.004",
+                               "waiting"), 0);
+    assert_false(exists("waiting/boundary.vtp"));
+    first = slurp_out("waiting/boundary_000000.vtp", &n0);
+    last = slurp_out("waiting/boundary_000001.vtp", &n4);
+    assert_non_null(first);
+    assert_non_null(last);
+    assert_true(n0 == n4 && memcmp(first, last, n0) == 0);
+    free(last);
+    last = slurp_out("waiting/boundary_000004.vtp", &n4);
     assert_non_null(last);
     assert_true(n0 != n4 || memcmp(first, last, n0) != 0);
     free(first);

@@ -271,6 +271,7 @@ static const char *const SCENES[] = {
     "scenes/dam_break_3d.ini",        "scenes/hydrostatic_2d.ini",
     "scenes/single_particle_2d.ini",  "scenes/slabs_2d.ini",
     "scenes/dam_break_obstacle_2d.ini", "scenes/dam_break_gate_2d.ini",
+    "scenes/wave_flume_2d.ini",
     "tests/validation/scenes/poiseuille_2d.ini",
 };
 

@@ -20,12 +20,12 @@ import threading
 
 import numpy as np
 
-#: The ABI this binding was written for: major version 1, at least 1.5.0
+#: The ABI this binding was written for: major version 1, at least 1.6.0
 #: (sph_world_read_f32; the solver figures at the end of sph_stats;
 #: sph_world_save and sph_world_restore; sph_world_body_force;
-#: sph_world_body_velocity).
+#: sph_world_body_velocity; sph_world_body_moves).
 ABI_MAJOR = 1
-ABI_MIN = 10500
+ABI_MIN = 10600
 
 FLUID, BOUNDARY = 0, 1
 FIELDS = {"position": 0, "velocity": 1, "density": 2, "pressure": 3,
@@ -172,6 +172,8 @@ def _declare(lib):
                                              c.POINTER(c.c_double)]),
         "sph_world_body_velocity": (c.c_int32, [W, c.c_int32,
                                                 c.POINTER(c.c_double)]),
+        "sph_world_body_moves": (c.c_int32, [W, c.c_int32,
+                                             c.POINTER(c.c_int32)]),
     }
     for name, (res, args) in sigs.items():
         f = getattr(lib, name)
@@ -413,11 +415,21 @@ class World:
 
     def body_velocity(self, body: int) -> np.ndarray:
         """A body's velocity now [m/s], shape (3,): a moving obstacle's
-        obstacle.velocity until its obstacle.move_until, else 0."""
+        obstacle.velocity from its obstacle.move_from to its
+        obstacle.move_until, plus its oscillation's (obstacle.amplitude,
+        obstacle.period) from move_from on; else 0."""
         u = (ctypes.c_double * 3)()
         self._check(self._lib.sph_world_body_velocity(self._handle(), body,
                                                       u))
         return np.array(u[:], dtype=np.float64)
+
+    def body_moves(self, body: int) -> bool:
+        """Whether a body moves now or will later (a translation not yet
+        over, also before its obstacle.move_from; an oscillation)."""
+        moves = ctypes.c_int32()
+        self._check(self._lib.sph_world_body_moves(self._handle(), body,
+                                                   ctypes.byref(moves)))
+        return bool(moves.value)
 
     def stats(self) -> Stats:
         s = Stats()
@@ -471,8 +483,7 @@ class World:
     @property
     def boundary_live(self) -> bool:
         """The boundary changes from state to state: dynamic walls, or an
-        obstacle that moves now (obstacle.velocity), so an output sends it
-        with each state."""
+        obstacle that moves now or will later (body_moves), so an output
+        sends it with each state."""
         return self.dynamic_walls or any(
-            np.any(self.body_velocity(k) != 0)
-            for k in range(1, self.body_count))
+            self.body_moves(k) for k in range(1, self.body_count))

@@ -176,29 +176,58 @@ def test_cli_refuses_existing(hydro, tmp_path, capsys):
     assert "4 clouds" in capsys.readouterr().out
 
 
-def test_moving_obstacle_boundary_with_each_cloud(slab_tank, tmp_path):
-    """A slab that rises at 0.1 m/s carrying its water: the boundary goes
-    with each cloud, and its points are where the motion puts them, the
-    slab's x0 + u t at each cloud's time (the walls' points stay)."""
+def slab_path(scene, overrides, u0):
+    """The boundary at t = 0 of the slab tank with the overrides (live,
+    its slab moving now or later, at velocity u0 now), the slab's mask
+    (20 x 2 particles, created last) and the times of the clouds that
+    boundary_with_each_cloud records."""
     from sph_bridge.binding import BOUNDARY, World
-    lift = ["obstacle.velocity=0 0.1", "obstacle.move_until=0.5"]
-    walls = boundary_with_each_cloud(slab_tank, tmp_path, lift)
-    with World(slab_tank, overrides=lift) as w:
-        assert w.boundary_live
-        assert np.array_equal(w.body_velocity(1), [0, 0.1, 0])
+    with World(scene, overrides=overrides) as w:
+        assert w.boundary_live and w.body_moves(1)
+        assert np.array_equal(w.body_velocity(1), u0)
         x0 = w.positions(BOUNDARY)
         slab = np.zeros(len(x0), bool)
-        slab[-20 * 2:] = True          # 20 x 2 particles, created last
+        slab[-20 * 2:] = True
         times = [w.time]
         for _ in range(STEPS // EVERY):
             w.step(EVERY)
             times.append(w.time)
+    return x0, slab, times
+
+
+def test_moving_obstacle_boundary_with_each_cloud(slab_tank, tmp_path):
+    """A slab that rises at 0.1 m/s carrying its water: the boundary goes
+    with each cloud, and its points are where the motion puts them, the
+    slab's x0 + u t at each cloud's time (the walls' points stay)."""
+    lift = ["obstacle.velocity=0 0.1", "obstacle.move_until=0.5"]
+    walls = boundary_with_each_cloud(slab_tank, tmp_path, lift)
+    x0, slab, times = slab_path(slab_tank, lift, [0, 0.1, 0])
     for (_, msg), t in zip(walls, times):
         pts = unpack(msg.data)
         y = pts["y"].astype(np.float64)
         assert np.allclose(y[slab], x0[slab, 1] + 0.1 * t, atol=1e-6)
         assert np.array_equal(pts["y"][~slab], x0[~slab, 1].astype(np.float32))
     assert times[-1] > 0
+
+
+def test_swinging_obstacle_boundary_with_each_cloud(slab_tank, tmp_path):
+    """A slab that rests for 10 steps, then swings along x (amplitude
+    1 mm, period 20 steps): the boundary is live from the start, before
+    it moves, and each cloud's boundary has the slab at x0 + A sin(2 pi
+    (t - t0) / P), x0 before t0."""
+    from sph_bridge.binding import World
+    with World(slab_tank) as probe:
+        probe.step(10)
+        t0, period = probe.time, 2 * probe.time
+    swing = ["obstacle.amplitude=0.001 0", f"obstacle.period={period!r}",
+             f"obstacle.move_from={t0!r}"]
+    walls = boundary_with_each_cloud(slab_tank, tmp_path, swing)
+    x0, slab, times = slab_path(slab_tank, swing, [0, 0, 0])  # not yet
+    for (_, msg), t in zip(walls, times):
+        x = unpack(msg.data)["x"].astype(np.float64)
+        d = 0.001 * np.sin(2 * np.pi * (t - t0) / period) if t >= t0 else 0
+        assert np.allclose(x[slab], x0[slab, 0] + d, atol=1e-6)
+    assert times[-1] > t0 + period / 4
 
 
 def test_fixed_obstacle_boundary_once(slab_tank):

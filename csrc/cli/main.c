@@ -243,14 +243,15 @@ typedef struct run {
 
 /* A frame, and the checkpoint beside it. An unstable world cannot be
 ** saved (SPH_ERROR_STATE): the checkpoint of the last good frame stays. */
-/* Whether an obstacle moves now: then the boundary goes with each frame. */
+/* Whether an obstacle moves now or later: then the boundary goes with
+** each frame. */
 static int bodies_move(sph_world *w)
 {
     int32_t k, n = sph_world_body_count(w);
     for (k = 1; k < n; k++) {
-        double u[3] = {0, 0, 0};
-        sph_world_body_velocity(w, k, u);
-        if (u[0] != 0 || u[1] != 0 || u[2] != 0)
+        int32_t moves = 0;
+        sph_world_body_moves(w, k, &moves);
+        if (moves)
             return 1;
     }
     return 0;
