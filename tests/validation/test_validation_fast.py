@@ -1,4 +1,5 @@
-"""The fast form of validation cases 1 and 2 that make test runs: coarse,
+"""The fast form of validation cases 1 and 2 (and of others: Couette
+flow, the paddle's work, the wave maker) that make test runs: coarse,
 with loose but meaningful thresholds, so that a regression in the physics
 fails CI. The full figures come from make validate."""
 
@@ -117,3 +118,18 @@ def test_paddle_work():
         gaps[wall] = np.max(np.abs(r["E"] - r["E"][0] - r["W"])) / r["W"][-1]
     assert gaps["conservative"] <= 0.02, gaps
     assert gaps["mirrored"] >= 0.1, gaps   # the control: the test sees it
+
+
+def test_wave_maker():
+    """A piston wave maker (case 7, its quick flume at 25 particles per
+    depth): one depth from the plate the waves are Biesel's height within
+    15 % and their wavenumber linear theory's within 10 %; over the
+    settling before the plate starts, the control, the gauges read under
+    15 % of that height at the plate's frequency (0.085 when written)."""
+    import case_wave_maker as wave
+    ts, gauges, eta = wave.run(0.01, wave.QUICK)
+    m = wave.measure(ts, gauges, eta, wave.QUICK["window"])
+    assert abs(m["near"] - 1) <= 0.15, m["near"]
+    assert abs(m["k_ratio"] - 1) <= 0.10, m["k_ratio"]
+    still = wave.measure(ts, gauges, eta, (-1.5, 0.0))
+    assert np.max(still["ratio"]) < 0.15, still["ratio"]

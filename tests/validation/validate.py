@@ -4,11 +4,12 @@ out/validation/report.md with the PNG plots beside it. Exits 1 if any
 figure fails.
 
     python tests/validation/validate.py [--quick] [--out DIR]
-        [--cases dam_break,hydrostatic,poiseuille,conservation,report,forces]
+        [--cases dam_break,hydrostatic,poiseuille,conservation,report,forces,
+         wave_maker]
         [--threads N]
 
 --quick runs coarser resolutions and shorter times with the same pass
-criteria (for CI); the full run takes about 8 minutes on 2 cores.
+criteria (for CI); the full run takes about 23 minutes on 2 cores.
 """
 
 from __future__ import annotations
@@ -30,6 +31,7 @@ CASES = {
     "conservation": "case_conservation",
     "report": "case_report_study",
     "forces": "case_forces",
+    "wave_maker": "case_wave_maker",
 }
 
 
