@@ -237,9 +237,10 @@ and a decay of 0.161 per wavelength: with 0.863 and 0.972 at 20 mm the
 height converges to about 0.91 and the wavenumber to about 0.945 of
 linear theory's, not to 1. {short_text}Exploratory runs at 10 mm with
 half the amplitude, h = 1.3 dx, dynamic walls, negative pressure kept,
-4 times the stiffness or a flume twice as long read 0.87 to 0.94 at h
-and k / k_linear 0.94 to 0.97. The waves run about 5 % fast whatever
-those choices, at both periods: as if they felt a gravity some 6 %
+4 times the stiffness, the implicit solver (iisph) or a flume twice as
+long read 0.87 to 0.94 at h and k / k_linear 0.93 to 0.97. The waves
+run about 5 % fast whatever those choices, the incompressible solver's
+too (so not for the state equation's compressibility), at both periods: as if they felt a gravity some 6 %
 stronger (an effective depth larger than h would leave the shorter,
 nearly deep-water waves as they are), which the hydrostatic case does
 not show (case 2 holds the pressure's slope to 0.1 %). Its cause is not
