@@ -6,8 +6,8 @@
 ** u min(t, t_stop), wrapping on periodic axes, with velocity u before
 ** t_stop and 0 after; one with an amplitude A and a period P also
 ** oscillates, adding A sin(2 pi t / P) (a piston wave maker, e.g.). With
-** a start time t_from both begin then, t measured from it. Its faces move with it (c = n.x_face), and the
-** volumes V_b (Akinci et al. 2012, eq. 4) and, for dynamic walls, the
+** a start time t_from both begin then, t measured from it. Its faces
+** move with it (c = n.x_face), and the volumes V_b (Akinci et al. 2012, eq. 4) and, for dynamic walls, the
 ** walls' share of rho_b follow the new neighbourhoods. The fluid feels the
 ** wall's velocity through the no-slip term (wcsph.c, sph_wall_pair) and
 ** iisph's continuity source; pressure needs nothing more.

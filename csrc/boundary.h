@@ -1,9 +1,10 @@
 /*
 ** boundary.h - placing the boundary particles. Fixed walls are binned by
 ** cell once; while an obstacle moves (obstacle.velocity up to
-** obstacle.move_until, obstacle.amplitude) the boundary is moved to the current time from its
-** initial state and binned again each step, so where it is depends on the
-** time alone (restarts and thread counts give the same bits).
+** obstacle.move_until, obstacle.amplitude) the boundary is moved to the
+** current time from its initial state and binned again each step, so
+** where it is depends on the time alone (restarts and thread counts give
+** the same bits).
 */
 #ifndef SPH_BOUNDARY_H
 #define SPH_BOUNDARY_H

@@ -241,8 +241,6 @@ typedef struct run {
     int checkpoint_failed;   /* the world's message says why */
 } run;
 
-/* A frame, and the checkpoint beside it. An unstable world cannot be
-** saved (SPH_ERROR_STATE): the checkpoint of the last good frame stays. */
 /* Whether an obstacle moves now or later: then the boundary goes with
 ** each frame. */
 static int bodies_move(sph_world *w)
@@ -257,6 +255,8 @@ static int bodies_move(sph_world *w)
     return 0;
 }
 
+/* A frame, and the checkpoint beside it. An unstable world cannot be
+** saved (SPH_ERROR_STATE): the checkpoint of the last good frame stays. */
 static int write_frame(run *r)
 {
     int32_t rc;
