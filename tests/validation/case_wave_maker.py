@@ -248,11 +248,13 @@ without a plate show it too: the first mode of a closed tank of water
 0.25 m deep, started from a staircase cosine 2 cm high, oscillates at
 1.004, 1.016 and 1.043 times linear theory's frequency for tanks 1,
 0.65 and 0.35 m long (k = 3.1, 4.8, 9.0 per m) at 10 mm, and at 1.035
-for 0.65 m at 5 mm, whatever the amplitude (1 cm: 1.035), the
+and 1.039 for 0.65 m at 5 and 2.5 mm, whatever the amplitude (1 cm: 1.035), the
 stiffness (4 times: 1.035), the viscosity (1e-5: 1.034, 4e-4: 1.042),
 negative pressure (1.037) or h = 1.3 dx (1.029) (exploratory runs;
-their own scatter is about 0.5 %). The error grows with k and does not
-shrink with the spacing; its cause is not found yet. The height is judged within
+their own scatter is about 0.5 %). The error grows with k and
+converges to about 4 % at k = 4.8 per m instead of vanishing with the
+spacing, with either solver (iisph at 5 mm: 1.038); its cause is not
+found yet. The height is judged within
 15 % and the wavenumber within 10 %: they fail a wave maker that moves
 the wrong stroke or period, and leave room for the deficit measured.
 """
