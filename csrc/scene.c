@@ -624,7 +624,7 @@ static int32_t check_motion(const sph_scene *s, const sph_scene_box *b,
     for (a = 0; a < s->dimension; a++) {
         double d =
             moves ? b->velocity[a] * (b->move_until - b->move_from) : 0.0;
-        double amp = swings ? fabs(b->amplitude[a]) : 0.0;
+        double amp = fabs(b->amplitude[a]);
         double lo_d = (d < 0.0 ? d : 0.0) - amp;
         double hi_d = (d > 0.0 ? d : 0.0) + amp;
         if (s->periodic[a])

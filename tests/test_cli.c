@@ -67,6 +67,21 @@ static char *stats_of(const char *args, int steps, const char *dir)
     return csv;
 }
 
+/* Whether two files in the temporary directory hold the same bytes;
+** the test fails when either cannot be read. */
+static int same_bytes(const char *rel_a, const char *rel_b)
+{
+    size_t na, nb;
+    char *a = slurp_out(rel_a, &na), *b = slurp_out(rel_b, &nb);
+    int same;
+    assert_non_null(a);
+    assert_non_null(b);
+    same = na == nb && memcmp(a, b, na) == 0;
+    free(a);
+    free(b);
+    return same;
+}
+
 static int contains(const char *file, const char *text)
 {
     char *s = slurp_out(file, NULL);
@@ -273,8 +288,6 @@ static void test_cli_boundary_frames(void **state)
 ** for one that waits before it moves. */
 static void test_cli_moving_frames(void **state)
 {
-    char *first, *last;
-    size_t n0, n4;
     (void)state;
     assert_int_equal(run_slabs(40, "--set 'obstacle[0].velocity=0.5 0' "
                                    "--set obstacle[0].move_until=0.1",
@@ -282,13 +295,8 @@ static void test_cli_moving_frames(void **state)
     assert_true(exists("moving/boundary_000000.vtp"));
     assert_true(exists("moving/boundary_000004.vtp"));
     assert_false(exists("moving/boundary.vtp"));
-    first = slurp_out("moving/boundary_000000.vtp", &n0);
-    last = slurp_out("moving/boundary_000004.vtp", &n4);
-    assert_non_null(first);
-    assert_non_null(last);
-    assert_true(n0 != n4 || memcmp(first, last, n0) != 0);
-    free(first);
-    free(last);
+    assert_false(same_bytes("moving/boundary_000000.vtp",
+                            "moving/boundary_000004.vtp"));
     /* one that rests until 4 ms, then swings (2 mm, a 16 ms period): the
        boundary goes with each frame from the start, the same until it
        moves, and then not */
@@ -297,23 +305,15 @@ static void test_cli_moving_frames(void **state)
                                    "--set obstacle[0].move_from=0.004",
                                "waiting"), 0);
     assert_false(exists("waiting/boundary.vtp"));
-    first = slurp_out("waiting/boundary_000000.vtp", &n0);
-    last = slurp_out("waiting/boundary_000001.vtp", &n4);
-    assert_non_null(first);
-    assert_non_null(last);
-    assert_true(n0 == n4 && memcmp(first, last, n0) == 0);
-    free(last);
-    last = slurp_out("waiting/boundary_000004.vtp", &n4);
-    assert_non_null(last);
-    assert_true(n0 != n4 || memcmp(first, last, n0) != 0);
-    free(first);
-    free(last);
+    assert_true(same_bytes("waiting/boundary_000000.vtp",
+                           "waiting/boundary_000001.vtp"));
+    assert_false(same_bytes("waiting/boundary_000000.vtp",
+                            "waiting/boundary_000004.vtp"));
 }
 
 static void test_cli_thread_identity(void **state)
 {
-    char args[600], *a, *b;
-    size_t la, lb;
+    char args[600];
     int t;
     (void)state;
     for (t = 1; t <= 2; t++) {
@@ -322,17 +322,8 @@ static void test_cli_thread_identity(void **state)
                  "--set output.frame_interval=0 --out %s/t%d", t, g_tmp, t);
         assert_int_equal(run(args), 0);
     }
-    a = slurp_out("t1/stats.csv", &la);
-    b = slurp_out("t2/stats.csv", &lb);
-    assert_true(la == lb && memcmp(a, b, la) == 0);
-    free(a);
-    free(b);
-    a = slurp_out("t1/fluid_000001.vtp", &la);
-    b = slurp_out("t2/fluid_000001.vtp", &lb);
-    assert_non_null(a);
-    assert_true(la == lb && memcmp(a, b, la) == 0);
-    free(a);
-    free(b);
+    assert_true(same_bytes("t1/stats.csv", "t2/stats.csv"));
+    assert_true(same_bytes("t1/fluid_000001.vtp", "t2/fluid_000001.vtp"));
 }
 
 /* The shipped IISPH scene runs, and stats.csv carries the solver's rounds
@@ -472,8 +463,7 @@ static void test_cli_obstacle_forces(void **state)
 static void test_cli_restart(void **state)
 {
     char opt[300], cmd[2048], cwd[512];
-    char *whole, *second, *a, *b;
-    size_t na, nb;
+    char *whole, *second;
     (void)state;
     assert_int_equal(run_slabs(40, "", "whole"), 0);
     snprintf(opt, sizeof opt, "--checkpoint %s/ck.bin", g_tmp);
@@ -494,14 +484,8 @@ static void test_cli_restart(void **state)
     /* frames every 10 steps: the whole run's 5th is the second run's 3rd */
     assert_true(exists("second/fluid_000002.vtp"));
     assert_false(exists("second/fluid_000003.vtp"));
-    a = slurp_out("whole/fluid_000004.vtp", &na);
-    b = slurp_out("second/fluid_000002.vtp", &nb);
-    assert_non_null(a);
-    assert_non_null(b);
-    assert_int_equal(na, nb);
-    assert_memory_equal(a, b, na);
-    free(a);
-    free(b);
+    assert_true(same_bytes("whole/fluid_000004.vtp",
+                           "second/fluid_000002.vtp"));
     assert_true(contains("second/particles.pvd", "timestep=\"0.006\""));
 
     snprintf(opt, sizeof opt, "--restart %s/none.bin", g_tmp);
