@@ -56,6 +56,10 @@ WALLS = ("mirrored", "conservative", "dynamic")
 # the 3-D column's spacings [m]: the scene's (10 x 20 x 10 particles),
 # and half of it (20 x 40 x 20), where the side walls' rows are fewer
 SPACINGS_3D = (0.01, 0.005)
+# the walls run at each spacing: the conservative wall only at the coarse
+# one, where its pull beside the side walls is shown (a 5 mm column takes
+# 140 s on 2 cores; the 2-D column shows the pull at any resolution)
+WALLS_3D = {0.01: WALLS, 0.005: ("mirrored", "dynamic")}
 
 
 CORRECTED = ["fluid.gradient_correction=true"]
@@ -109,8 +113,9 @@ def text_3d(col3, m) -> str:
     """The report's paragraph and table on the 3-D columns (m: the 2-D
     column's measure, for its share of particles beside the walls)."""
     coarse = col3[("mirrored", SPACINGS_3D[0])]
-    fine = col3[("conservative", SPACINGS_3D[-1])]
-    within = {dx: ", ".join(w for w in WALLS
+    fine = col3[("mirrored", SPACINGS_3D[-1])]
+    pull = col3[("conservative", SPACINGS_3D[0])]
+    within = {dx: ", ".join(w for w in WALLS_3D[dx]
                             if abs(col3[(w, dx)]["all"] - 1) <= 0.02)
               or "none" for dx in SPACINGS_3D}
     table = "\n".join(
@@ -135,8 +140,9 @@ The coarse column is mostly wall rows: four side walls surround it, and
 at {SPACINGS_3D[0] * 1e3:g} mm: {within[SPACINGS_3D[0]]}; at
 {SPACINGS_3D[-1] * 1e3:g} mm: {within[SPACINGS_3D[-1]]} (the mirrored and the
 dynamic walls are held to it there). The conservative wall's pull stays
-beside the side walls, as in 2-D: at {SPACINGS_3D[-1] * 1e3:g} mm its slope there
-is {fine['near']:.4f}, inside {fine['inner']:.4f}.
+beside the side walls, as in 2-D: at {SPACINGS_3D[0] * 1e3:g} mm its slope there
+is {pull['near']:.4f}, inside {pull['inner']:.4f} (it is run at the coarse spacing
+only).
 """
 
 
@@ -376,7 +382,7 @@ def case(out, quick: bool, threads: int = 0) -> Section:
     md1 = measure(w)
     w.close()
     col3 = {} if quick else {(wall, dx): column_3d(wall, dx, threads)
-                             for dx in SPACINGS_3D for wall in WALLS}
+                             for dx in SPACINGS_3D for wall in WALLS_3D[dx]}
     # the corrected pressure gradient (case 3), full run only
     corr = None
     if not quick:
