@@ -100,14 +100,61 @@ static void nearest_face(const sph_scene *s, const sph_scene_box *b,
     }
 }
 
+/* The depth below the surface of a column compressed to hydrostatic
+** equilibrium, as a function of the depth d the same fluid spans at rest
+** density. The weight above a particle is that of the rest depth d, so
+** its pressure is p = rho0 |g| d (hydrostatics, dp = rho |g| dd' with
+** rho dd' = rho0 dd); the state equation p = k((rho/rho0)^gamma - 1)
+** (report 2.10, Tait's for gamma > 1) gives rho/rho0 = (1 + c d)^(1/gamma),
+** c = rho0 |g| / k, and each slice shrinks by rho0/rho:
+** D(d) = int_0^d (1 + c u)^(-1/gamma) du
+**      = ((1 + c d)^(1 - 1/gamma) - 1) / (c (1 - 1/gamma)), or
+**        ln(1 + c d) / c for gamma = 1. */
+static double compressed_depth(double d, double c, double gamma)
+{
+    double e = 1.0 - 1.0 / gamma;
+    if (c * d == 0.0)
+        return d;
+    if (gamma == 1.0)
+        return log1p(c * d) / c;
+    return expm1(e * log1p(c * d)) / (c * e);
+}
+
+/* A fluid block in hydrostatic equilibrium (fluid_block.hydrostatic):
+** the coordinate along gravity of a lattice point p of a block whose
+** rows span [lo, lo + len] at rest density; the floor side stays, the
+** free surface comes down by len - D(len). The scene checks that gravity
+** lies along one axis, u. */
+static double hydrostatic_coordinate(const sph_scene *s, double lo,
+                                     double len, double p, int32_t u)
+{
+    double g = s->gravity[u], c = s->density * fabs(g) / s->stiffness;
+    double full = compressed_depth(len, c, s->exponent);
+    if (g < 0.0) /* the floor at lo, the surface at lo + len */
+        return lo + full - compressed_depth(lo + len - p, c, s->exponent);
+    return lo + len - full + compressed_depth(p - lo, c, s->exponent);
+}
+
+/* The axis gravity lies along (checked by the scene to be one). */
+static int32_t gravity_axis(const sph_scene *s)
+{
+    int32_t a;
+    for (a = 0; a < s->dimension; a++)
+        if (s->gravity[a] != 0.0)
+            return a;
+    return 0;
+}
+
 /* Fills a box with lattice points. Fluid (solid = 0) skips points inside
-** obstacles; solid boxes emit boundary particles facing out of the box. */
+** obstacles (at their lattice places, before a hydrostatic compression);
+** solid boxes emit boundary particles facing out of the box. */
 static void fill_box(const sph_scene *s, const sph_scene_box *b,
                      const double *vel, int solid, sink *k)
 {
     int64_t n[3] = {1, 1, 1}, i[3];
     double p[3] = {0, 0, 0}, h = s->spacing;
-    int32_t a;
+    int32_t a, u = gravity_axis(s);
+    int hydrostatic = !solid && b->hydrostatic;
     for (a = 0; a < s->dimension; a++)
         n[a] = cells_along(b->min[a], b->max[a], h);
     for (i[2] = 0; i[2] < n[2]; i[2]++)
@@ -122,6 +169,10 @@ static void fill_box(const sph_scene *s, const sph_scene_box *b,
                     nearest_face(s, b, p, &axis, &sign, &face);
                     emit_boundary(k, p, axis, sign, face);
                 } else if (!inside_obstacle(s, p)) {
+                    if (hydrostatic)
+                        p[u] = hydrostatic_coordinate(s, b->min[u],
+                                                      (double)n[u] * h, p[u],
+                                                      u);
                     emit(k, p, vel);
                 }
             }

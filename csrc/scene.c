@@ -152,6 +152,15 @@ static const key_spec KEYS[] = {
      "m", "Upper corner of the block.", BOX(max)},
     {"fluid_block", "velocity", KT_VECTOR, "0 0 0", 0, 0, 0, 0, "any", "m/s",
      "Initial velocity of the block's particles.", BOX(velocity)},
+    {"fluid_block", "hydrostatic", KT_BOOL, "false", 0, 1, 0, 0,
+     "true/false", "",
+     "Start the block in hydrostatic equilibrium, its top the free "
+     "surface: each row sits compressed to the density the state equation "
+     "gives for p = rho0 |g| d, d its depth below the top at rest density, "
+     "so the fluid does not first fall and ring at the speed of sound. "
+     "Needs gravity along one axis, not a periodic one, and "
+     "simulation.solver = wcsph (iisph's first solve finds the hydrostatic "
+     "pressure).", BOX(hydrostatic)},
 
     {"particle", "position", KT_VECTOR, NULL, 0, 0, 0, 0, "inside container",
      "m", "Position of a single fluid particle.", PART(position)},
@@ -262,6 +271,7 @@ typedef struct parse_ctx {
     const sph_ini *ini;
     sph_error *err;
     int32_t dimension;
+    const sph_scene *scene; /* the single sections, once read */
 } parse_ctx;
 
 /* One decimal number from *s up to a space, tab, comma or the end, past
@@ -487,6 +497,36 @@ static void section_where(const sph_ini *ini, int32_t s, char *buf,
         snprintf(buf, size, "%s", ini->file);
 }
 
+/* fluid_block.hydrostatic = true (at where): the state equation's
+** compression along one gravity axis with walls (geometry.c). */
+static int32_t check_hydrostatic(parse_ctx *c, const sph_scene_box *b,
+                                 const char *where)
+{
+    const sph_scene *s = c->scene;
+    int32_t a, axes = 0, periodic = 0;
+    if (!b->hydrostatic)
+        return SPH_OK;
+    if (s->solver == SPH_SOLVER_IISPH)
+        return sph__fail(c->err, SPH_ERROR_RANGE,
+                         "%s: fluid_block.hydrostatic = true needs "
+                         "simulation.solver = wcsph: it compresses the block "
+                         "by the state equation, which iisph does not use "
+                         "(its first solve finds the hydrostatic pressure)",
+                         where);
+    for (a = 0; a < s->dimension; a++)
+        if (s->gravity[a] != 0.0) {
+            axes++;
+            periodic |= s->periodic[a];
+        }
+    if (axes != 1 || periodic)
+        return sph__fail(c->err, SPH_ERROR_RANGE,
+                         "%s: fluid_block.hydrostatic = true needs "
+                         "simulation.gravity along one axis with walls "
+                         "(gravity has %d nonzero components%s)", where, axes,
+                         periodic ? ", along a periodic axis" : "");
+    return SPH_OK;
+}
+
 /* Fills the keys of one section instance s (-1: absent) into base. */
 static int32_t read_section(parse_ctx *c, const char *name, int32_t s,
                             void *base, char *where_out, sph_scene *scene)
@@ -532,6 +572,9 @@ static int32_t read_section(parse_ctx *c, const char *name, int32_t s,
                                  "needs simulation.solver = wcsph: iisph's "
                                  "pressure solve uses the report's "
                                  "gradient", where);
+            if (rc == SPH_OK && !scene && k->offset == BOX(hydrostatic) &&
+                strcmp(name, "fluid_block") == 0)
+                rc = check_hydrostatic(c, (const sph_scene_box *)base, where);
         } else if (k->def) {
             rc = parse_value(c, k, k->def, 1, swhere, base);
         } else if (k->offset == SIM(boundary_viscosity) && scene) {
@@ -884,6 +927,7 @@ int32_t sph__scene_read(sph_scene *scene, sph_allocator *alloc,
     c.ini = &ini;
     c.err = err;
     c.dimension = 3;
+    c.scene = NULL;
     /* the dimension decides how many numbers a vector has: read it first */
     sim = find_instance(&ini, "simulation");
     {
@@ -908,6 +952,7 @@ int32_t sph__scene_read(sph_scene *scene, sph_allocator *alloc,
         if (rc != SPH_OK)
             goto done;
     }
+    c.scene = scene;
     rc = read_items(&c, alloc, "fluid_block", sizeof(sph_scene_box),
                     (void **)&scene->blocks, &scene->block_count);
     if (rc == SPH_OK)

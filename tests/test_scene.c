@@ -299,6 +299,27 @@ static void test_scene_range(void **state)
                "fluid.boundary_pressure = extrapolated needs "
                "simulation.solver");
     }
+    {
+        /* a hydrostatic start compresses by the state equation along one
+           gravity axis with walls: refused at the key otherwise */
+        static const char *const iisph[] = {"simulation.solver=iisph"};
+        static const char *const oblique[] = {"simulation.gravity=1 -9.81"};
+        static const char *const none[] = {"simulation.gravity=0 0"};
+        static const char *const wrap[] = {"container.periodic=y"};
+        const char *text = scene(15, "max = 0.1 0.1\nhydrostatic = true",
+                                 NULL);
+        expect(text, NULL, 0, SPH_OK, NULL, NULL);
+        expect(text, iisph, 1, SPH_ERROR_RANGE, "test.ini:16:",
+               "fluid_block.hydrostatic = true needs simulation.solver");
+        expect(text, oblique, 1, SPH_ERROR_RANGE, "test.ini:16:",
+               "2 nonzero components");
+        expect(text, none, 1, SPH_ERROR_RANGE, "test.ini:16:",
+               "fluid_block.hydrostatic");
+        expect(text, wrap, 1, SPH_ERROR_RANGE, "test.ini:16:",
+               "along a periodic axis");
+        expect(scene(15, "max = 0.1 0.1\nhydrostatic = maybe", NULL), NULL, 0,
+               SPH_ERROR_VALUE, "test.ini:16:", "fluid_block.hydrostatic");
+    }
 }
 
 static void test_scene_missing(void **state)

@@ -82,20 +82,34 @@ static void usage(FILE *f)
             "interrupted.\n");
 }
 
+/* One cell of a Markdown table row: " text |", a '|' in the text
+** escaped so that it stays in its cell (word lists, |g|). */
+static void print_cell(const char *text)
+{
+    putchar(' ');
+    for (; *text; text++) {
+        if (*text == '|')
+            putchar('\\');
+        putchar(*text);
+    }
+    fputs(" |", stdout);
+}
+
 static void print_keys(void)
 {
     sph_key_info k;
     int32_t i;
-    const char *section = "";
     printf("| key | type | default | range | unit | meaning |\n"
            "|---|---|---|---|---|---|\n");
     for (i = 0; sph_scene_key(i, &k) == SPH_OK; i++) {
-        if (strcmp(section, k.section) != 0)
-            section = k.section;
-        printf("| `%s.%s`%s | %s | %s | %s | %s | %s |\n", k.section, k.key,
-               k.repeatable ? " (repeatable section)" : "", k.type,
-               k.default_value ? k.default_value : "**required**", k.range,
-               k.unit[0] ? k.unit : "-", k.doc);
+        printf("| `%s.%s`%s |", k.section, k.key,
+               k.repeatable ? " (repeatable section)" : "");
+        print_cell(k.type);
+        print_cell(k.default_value ? k.default_value : "**required**");
+        print_cell(k.range);
+        print_cell(k.unit[0] ? k.unit : "-");
+        print_cell(k.doc);
+        putchar('\n');
     }
 }
 
