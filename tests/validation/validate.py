@@ -9,7 +9,8 @@ figure fails.
         [--threads N]
 
 --quick runs coarser resolutions and shorter times with the same pass
-criteria (for CI); the full run takes about 23 minutes on 2 cores.
+criteria (for CI); the full run takes about 27 minutes on 2 cores (1521 s
+in the last run; the issue allows 30).
 """
 
 from __future__ import annotations
