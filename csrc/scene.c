@@ -158,9 +158,10 @@ static const key_spec KEYS[] = {
      "surface: each row sits compressed to the density the state equation "
      "gives for p = rho0 |g| d, d its depth below the top at rest density, "
      "so the fluid does not first fall and ring at the speed of sound. "
-     "Needs gravity along one axis, not a periodic one, and "
-     "simulation.solver = wcsph (iisph's first solve finds the hydrostatic "
-     "pressure).", BOX(hydrostatic)},
+     "Needs gravity along one axis, not a periodic one, a floor pressure "
+     "rho0 |g| H of at most fluid.stiffness, and simulation.solver = wcsph "
+     "(iisph's first solve finds the hydrostatic pressure).",
+     BOX(hydrostatic)},
 
     {"particle", "position", KT_VECTOR, NULL, 0, 0, 0, 0, "inside container",
      "m", "Position of a single fluid particle.", PART(position)},
@@ -524,6 +525,25 @@ static int32_t check_hydrostatic(parse_ctx *c, const sph_scene_box *b,
                          "simulation.gravity along one axis with walls "
                          "(gravity has %d nonzero components%s)", where, axes,
                          periodic ? ", along a periodic axis" : "");
+    /* the floor's pressure rho0 |g| H at most k: the state equation then
+       compresses the floor row by at most 2^(1/gamma) (a weakly
+       compressible fluid keeps to about 1 %); beyond, a huge block would
+       start squeezed into a few cells */
+    for (a = 0; a < s->dimension; a++)
+        if (s->gravity[a] != 0.0) {
+            double head = s->density * fabs(s->gravity[a]) *
+                          (b->max[a] - b->min[a]);
+            if (!(head <= s->stiffness))
+                return sph__fail(c->err, SPH_ERROR_RANGE,
+                                 "%s: fluid_block.hydrostatic = true: the "
+                                 "block's floor pressure rho0 |g| H = %g Pa "
+                                 "exceeds fluid.stiffness = %g Pa, which "
+                                 "would start it compressed %.3g-fold; "
+                                 "raise the stiffness", where, head,
+                                 s->stiffness,
+                                 pow(1.0 + head / s->stiffness,
+                                     1.0 / s->exponent));
+        }
     return SPH_OK;
 }
 

@@ -317,6 +317,13 @@ static void test_scene_range(void **state)
                "fluid_block.hydrostatic");
         expect(text, wrap, 1, SPH_ERROR_RANGE, "test.ini:16:",
                "along a periodic axis");
+        {
+            /* rho0 g H = 981 Pa over k = 500 Pa: refused, not squeezed */
+            static const char *const soft[] = {"fluid.stiffness=500"};
+            expect(text, soft, 1, SPH_ERROR_RANGE, "test.ini:16:",
+                   "floor pressure rho0 |g| H = 981 Pa exceeds "
+                   "fluid.stiffness = 500 Pa");
+        }
         expect(scene(15, "max = 0.1 0.1\nhydrostatic = maybe", NULL), NULL, 0,
                SPH_ERROR_VALUE, "test.ini:16:", "fluid_block.hydrostatic");
     }
