@@ -3,6 +3,7 @@
 #   make                 ./sph, build/libsph.a, build/libsph.so
 #   make test            C tests (cmocka) and Python tests (pytest)
 #   make asan            the C tests under address and UB sanitizers
+#   make test-clang      the C tests built by clang (installs it if missing)
 #   make fuzz            libFuzzer on the scene reader or, FUZZ_TARGET=
 #                        checkpoint, the checkpoint reader (clang)
 #   make bench           benchmark table (build/bench.csv)
@@ -45,7 +46,7 @@ HEADERS := include/sph.h $(wildcard csrc/*.h) $(wildcard csrc/cli/*.h)
 TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 
-.PHONY: install fuzz bench-bridge bench-splishsplash scene-docs all test test-c test-python test-ros asan bench validate clean cmocka venv
+.PHONY: test-clang install fuzz bench-bridge bench-splishsplash scene-docs all test test-c test-python test-ros asan bench validate clean cmocka venv
 
 all: $(SPH_BIN) $(BUILD)/libsph.a $(BUILD)/libsph.so
 
@@ -167,14 +168,26 @@ bench-splishsplash: $(BUILD)/bench $(SPLASH_VENV)/.stamp
 	$(SPLASH_VENV)/bin/python tests/bench/splishsplash.py \
 	    --bench $(BUILD)/bench $(SPLASH_ARGS)
 
-# Sanitizer build in its own directory, same sources and tests.
-ASAN := BUILD=build/asan SPH_BIN=build/asan/sph OPT="-O1 -g" \
+# The C tests of a build in its own directory build/$(1), made with the
+# make variables $(2): same sources and tests, its own sph for test_cli.
+define variant_tests
+	@$(MAKE) --no-print-directory BUILD=build/$(1) SPH_BIN=build/$(1)/sph \
+	    $(2) all $(TEST_SRC:tests/%.c=build/$(1)/tests/%)
+	@set -e; for t in $(TEST_SRC:tests/%.c=build/$(1)/tests/%); do \
+	    echo "== $$t ($(1))"; SPH_CLI=./build/$(1)/sph ./$$t; done
+endef
+
+# Sanitizer build.
+ASAN := OPT="-O1 -g" \
         CFLAGS="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 asan: cmocka
-	@$(MAKE) --no-print-directory $(ASAN) all \
-	    $(TEST_SRC:tests/%.c=build/asan/tests/%)
-	@set -e; for t in $(TEST_SRC:tests/%.c=build/asan/tests/%); do \
-	    echo "== $$t (asan)"; SPH_CLI=./build/asan/sph ./$$t; done
+	$(call variant_tests,asan,$(ASAN))
+
+# The README's `make CC=clang` (warnings are errors here too), installing
+# Debian's clang and libomp-dev when missing (tests/ensure_clang.sh).
+test-clang: cmocka
+	@sh tests/ensure_clang.sh
+	$(call variant_tests,clang,CC=clang)
 
 # Coverage-guided fuzzing with clang's libFuzzer under the address and UB
 # sanitizers, for FUZZ_SECONDS: FUZZ_TARGET=scene (tests/fuzz/fuzz_scene.c,

@@ -17,7 +17,12 @@ typedef struct sph_error {
 } sph_error;
 
 /* vsnprintf with '.' for the decimal point whatever the program's locale
-** (messages are read by people and parsed by tests alike). */
+** (messages are read by people and parsed by tests alike). The format
+** attribute (0: a va_list) lets clang's -Wformat-nonliteral see that fmt
+** is its callers' checked format. */
+#if defined(__GNUC__)
+__attribute__((format(printf, 3, 0)))
+#endif
 SPH_INTERNAL void sph__vformat(char *buf, size_t size, const char *fmt,
                                va_list ap);
 
