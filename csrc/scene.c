@@ -504,7 +504,8 @@ static int32_t check_hydrostatic(parse_ctx *c, const sph_scene_box *b,
                                  const char *where)
 {
     const sph_scene *s = c->scene;
-    int32_t a, axes = 0, periodic = 0;
+    int32_t a, u = 0, axes = 0;
+    double head;
     if (!b->hydrostatic)
         return SPH_OK;
     if (s->solver == SPH_SOLVER_IISPH)
@@ -515,35 +516,27 @@ static int32_t check_hydrostatic(parse_ctx *c, const sph_scene_box *b,
                          "(its first solve finds the hydrostatic pressure)",
                          where);
     for (a = 0; a < s->dimension; a++)
-        if (s->gravity[a] != 0.0) {
-            axes++;
-            periodic |= s->periodic[a];
-        }
-    if (axes != 1 || periodic)
+        if (s->gravity[a] != 0.0)
+            u = a, axes++;
+    if (axes != 1 || s->periodic[u])
         return sph__fail(c->err, SPH_ERROR_RANGE,
                          "%s: fluid_block.hydrostatic = true needs "
                          "simulation.gravity along one axis with walls "
                          "(gravity has %d nonzero components%s)", where, axes,
-                         periodic ? ", along a periodic axis" : "");
+                         axes == 1 ? ", along a periodic axis" : "");
     /* the floor's pressure rho0 |g| H at most k: the state equation then
        compresses the floor row by at most 2^(1/gamma) (a weakly
        compressible fluid keeps to about 1 %); beyond, a huge block would
        start squeezed into a few cells */
-    for (a = 0; a < s->dimension; a++)
-        if (s->gravity[a] != 0.0) {
-            double head = s->density * fabs(s->gravity[a]) *
-                          (b->max[a] - b->min[a]);
-            if (!(head <= s->stiffness))
-                return sph__fail(c->err, SPH_ERROR_RANGE,
-                                 "%s: fluid_block.hydrostatic = true: the "
-                                 "block's floor pressure rho0 |g| H = %g Pa "
-                                 "exceeds fluid.stiffness = %g Pa, which "
-                                 "would start it compressed %.3g-fold; "
-                                 "raise the stiffness", where, head,
-                                 s->stiffness,
-                                 pow(1.0 + head / s->stiffness,
-                                     1.0 / s->exponent));
-        }
+    head = s->density * fabs(s->gravity[u]) * (b->max[u] - b->min[u]);
+    if (!(head <= s->stiffness))
+        return sph__fail(c->err, SPH_ERROR_RANGE,
+                         "%s: fluid_block.hydrostatic = true: the block's "
+                         "floor pressure rho0 |g| H = %g Pa exceeds "
+                         "fluid.stiffness = %g Pa, which would start it "
+                         "compressed %.3g-fold; raise the stiffness", where,
+                         head, s->stiffness,
+                         pow(1.0 + head / s->stiffness, 1.0 / s->exponent));
     return SPH_OK;
 }
 
