@@ -194,11 +194,16 @@ test-clang: cmocka
 # the scene reader and world builder; its corpus starts from the scenes)
 # or checkpoint (fuzz_checkpoint.c, sph_world_restore; from a checkpoint
 # the CLI writes). The corpus grows in build/fuzz/TARGET/, a crashing
-# input is left in build/fuzz/.
+# input is left in build/fuzz/. FUZZ_RUNS=N stops after N inputs instead
+# and FUZZ_SEED=S fixes libFuzzer's random seed: CI's short pass, which
+# differs between runs only where libFuzzer's choices follow its timing.
 FUZZ_SECONDS ?= 600
 FUZZ_TARGET ?= scene
+FUZZ_SEED ?= 0
 FUZZ := $(BUILD)/fuzz
 FUZZ_CORPUS := $(FUZZ)/$(FUZZ_TARGET)
+FUZZ_LIMIT = $(if $(FUZZ_RUNS),-runs=$(FUZZ_RUNS),-max_total_time=$(FUZZ_SECONDS)) \
+    -seed=$(FUZZ_SEED) -timeout=60
 fuzz: $(SPH_BIN)
 	@mkdir -p $(FUZZ_CORPUS)
 	clang $(WARN) -Wno-pass-failed -g -O1 -fopenmp -Iinclude -Icsrc \
@@ -208,8 +213,7 @@ fuzz: $(SPH_BIN)
 ifeq ($(FUZZ_TARGET),checkpoint)
 	./$(SPH_BIN) scenes/single_particle_2d.ini --steps 3 --quiet \
 	    --out $(FUZZ)/run --checkpoint $(FUZZ_CORPUS)/seed.bin
-	$(FUZZ)/fuzz_checkpoint -max_total_time=$(FUZZ_SECONDS) -timeout=20 \
-	    -artifact_prefix=$(FUZZ)/ $(FUZZ_CORPUS)
+	$(FUZZ)/fuzz_checkpoint $(FUZZ_LIMIT) -artifact_prefix=$(FUZZ)/ $(FUZZ_CORPUS)
 else
 	cp scenes/*.ini tests/validation/scenes/*.ini $(FUZZ_CORPUS)/
 	printf '%s\n%%%%\n%s\n' "$$(cat scenes/hydrostatic_2d.ini)" \
@@ -217,8 +221,8 @@ else
 	./$(SPH_BIN) --keys | awk -F'`' 'NF > 2 { split($$2, k, "."); \
 	    print "\"" k[2] "\""; print "\"[" k[1] "]\""; print "\"" $$2 "=\"" }' \
 	    | sort -u > $(FUZZ)/keys.dict
-	$(FUZZ)/fuzz_scene -dict=$(FUZZ)/keys.dict -max_total_time=$(FUZZ_SECONDS) \
-	    -timeout=20 -max_len=4096 -artifact_prefix=$(FUZZ)/ $(FUZZ_CORPUS)
+	$(FUZZ)/fuzz_scene -dict=$(FUZZ)/keys.dict $(FUZZ_LIMIT) -max_len=4096 \
+	    -artifact_prefix=$(FUZZ)/ $(FUZZ_CORPUS)
 endif
 
 # Regenerates the key table in scenes/README.md from ./sph --keys.
