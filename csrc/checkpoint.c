@@ -265,38 +265,6 @@ static void take(reader *r, void *out, size_t n)
     r->p += n;
 }
 
-/* Reads path whole into a new block; *size its bytes. */
-static int32_t slurp(sph_world *w, const char *path, unsigned char **data,
-                     size_t *size)
-{
-    FILE *f = fopen(path, "rb");
-    long len;
-    *data = NULL;
-    if (!f)
-        return sph__world_fail(w, SPH_ERROR_IO, "%s: cannot read: %s", path,
-                               strerror(errno));
-    if (fseek(f, 0, SEEK_END) != 0 || (len = ftell(f)) < 0 ||
-        fseek(f, 0, SEEK_SET) != 0) {
-        fclose(f);
-        return sph__world_fail(w, SPH_ERROR_IO, "%s: cannot read: %s", path,
-                               strerror(errno));
-    }
-    *size = (size_t)len;
-    *data = (unsigned char *)sph__alloc(&w->alloc, *size ? *size : 1);
-    if (!*data) {
-        fclose(f);
-        return sph__world_fail(w, SPH_ERROR_NOMEM,
-                               "%s: out of memory for %ld bytes", path, len);
-    }
-    if (fread(*data, 1, *size, f) != *size) {
-        fclose(f);
-        return sph__world_fail(w, SPH_ERROR_IO, "%s: cannot read it whole",
-                               path);
-    }
-    fclose(f);
-    return SPH_OK;
-}
-
 /* Checks the file's header against the world's; SPH_OK when they match. */
 static int32_t check_header(sph_world *w, const char *path, const header *f,
                             size_t size)
@@ -400,6 +368,7 @@ static int32_t check_ids(sph_world *w, const char *path,
 
 int32_t sph_world_restore(sph_world *w, const char *path)
 {
+    char *text;
     unsigned char *data;
     size_t size = 0, hb = header_bytes();
     header f;
@@ -413,11 +382,10 @@ int32_t sph_world_restore(sph_world *w, const char *path)
         return SPH_ERROR_ARGUMENT;
     if (w->status != SPH_OK)
         return SPH_ERROR_STATE;
-    rc = slurp(w, path, &data, &size);
-    if (rc != SPH_OK) {
-        sph__free(&w->alloc, data);
+    rc = sph__world_read_file(w, path, &text, &size);
+    if (rc != SPH_OK)
         return rc;
-    }
+    data = (unsigned char *)text;
     r.p = data;
     r.end = data + size;
     if (size < hb + sizeof sum || memcmp(data, MAGIC, MAGIC_LEN) != 0) {

@@ -73,14 +73,17 @@ static int32_t resolve_threads(int32_t asked)
 
 /* ---- creation ---------------------------------------------------------- */
 
-/* Reads a whole file into a NUL-terminated block of the world's
-** allocator. */
-static int32_t read_file(sph_world *w, const char *path, char **text)
+/* Reads path whole, in blocks (so pipes and files whose size ftell
+** cannot tell read too), into a NUL-terminated block of the world's
+** allocator; *size its bytes before the NUL. */
+int32_t sph__world_read_file(sph_world *w, const char *path, char **data,
+                             size_t *size)
 {
     FILE *f = fopen(path, "rb");
     size_t cap = 4096, len = 0, got;
     char *buf;
-    *text = NULL;
+    *data = NULL;
+    *size = 0;
     if (!f)
         return sph__world_fail(w, SPH_ERROR_IO, "%s: cannot open: %s", path,
                                strerror(errno));
@@ -98,24 +101,36 @@ static int32_t read_file(sph_world *w, const char *path, char **text)
     }
     if (!buf) {
         fclose(f);
-        return sph__world_fail(w, SPH_ERROR_NOMEM, "%s: out of memory",
-                               path);
+        return sph__world_fail(w, SPH_ERROR_NOMEM,
+                               "%s: out of memory at %zu bytes", path, cap);
     }
     if (ferror(f)) {
+        int err = errno; /* a directory opens, then fails here: EISDIR */
         fclose(f);
         sph__free(&w->alloc, buf);
-        return sph__world_fail(w, SPH_ERROR_IO, "%s: read error", path);
+        return sph__world_fail(w, SPH_ERROR_IO, "%s: cannot read: %s", path,
+                               strerror(err));
     }
     fclose(f);
     buf[len] = '\0';
-    if (strlen(buf) != len) {
-        sph__free(&w->alloc, buf);
+    *data = buf;
+    *size = len;
+    return SPH_OK;
+}
+
+/* The scene file's text: a file holding a NUL byte is not a scene. */
+static int32_t read_scene_file(sph_world *w, const char *path, char **text)
+{
+    size_t len;
+    int32_t rc = sph__world_read_file(w, path, text, &len);
+    if (rc == SPH_OK && strlen(*text) != len) {
+        sph__free(&w->alloc, *text);
+        *text = NULL;
         return sph__world_fail(w, SPH_ERROR_SYNTAX,
                                "%s: contains a NUL byte; not a text file",
                                path);
     }
-    *text = buf;
-    return SPH_OK;
+    return rc;
 }
 
 static void derive_params(sph_world *w)
@@ -230,7 +245,8 @@ static int32_t check_size(sph_world *w, const sph_world_def *def)
         cells *= floor((w->p.hi[a] - w->p.lo[a]) / w->p.support) + 1.0;
     bytes = nf * fluid_bytes(&w->p) + nb * boundary_bytes(&w->p) +
             2.0 * 4.0 * cells;
-    if (nf + nb > (double)SPH_MAX_PARTICLES || cells > (double)SPH_MAX_PARTICLES)
+    if (nf + nb > (double)SPH_MAX_PARTICLES ||
+        cells > (double)SPH_MAX_PARTICLES)
         return sph__world_fail(
             w, SPH_ERROR_TOO_LARGE,
             "%s: simulation.spacing = %g gives %.3g fluid and %.3g boundary "
@@ -465,7 +481,7 @@ int32_t sph_world_create(const sph_world_def *def, sph_world **out)
         return w->status;
     }
     if (!d.scene_text) {
-        rc = read_file(w, d.scene_path, &text);
+        rc = read_scene_file(w, d.scene_path, &text);
         if (rc != SPH_OK)
             return w->status = rc;
     }

@@ -150,6 +150,13 @@ __attribute__((format(printf, 3, 4)))
 SPH_INTERNAL int32_t sph__world_fail(sph_world *w, int32_t status,
                                      const char *fmt, ...);
 
+/* Reads the file at path whole into a NUL-terminated block of the world's
+** allocator (*data; sph__free it), *size its bytes before the NUL; on
+** failure records "PATH: cannot open|cannot read: REASON" and *data is
+** NULL. */
+SPH_INTERNAL int32_t sph__world_read_file(sph_world *w, const char *path,
+                                          char **data, size_t *size);
+
 /* Bins the fluid by cell, reordering its state to match, and sums the
 ** densities (and the dynamic walls' pressures) of that state. */
 SPH_INTERNAL void sph__world_rebin(sph_world *w);

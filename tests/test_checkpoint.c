@@ -289,7 +289,10 @@ static void test_restore_refuses(void **state)
     assert_true(size > id_at + n * 4 + 8);
 
     refused(a, "build/tests/no_such_checkpoint.bin", SPH_ERROR_IO,
-            "cannot read");
+            "cannot open: No such file or directory");
+    /* a directory opens and fails at the first read (ftell had given
+       LONG_MAX for it, and the restore asked for that many bytes) */
+    refused(a, "build/tests", SPH_ERROR_IO, "cannot read: Is a directory");
     write_all(bad, DAM_2D, strlen(DAM_2D));
     refused(a, bad, SPH_ERROR_VALUE, "not a libsph checkpoint");
     cuts[0] = 0;

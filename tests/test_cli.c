@@ -497,7 +497,7 @@ static void test_cli_restart(void **state)
 
     snprintf(opt, sizeof opt, "--restart %s/none.bin", g_tmp);
     assert_int_equal(run_slabs(5, opt, "unfit"), 2);
-    assert_true(contains("err.txt", "none.bin: cannot read"));
+    assert_true(contains("err.txt", "none.bin: cannot open"));
     assert_false(exists("unfit"));
     snprintf(opt, sizeof opt,
              "--restart %s/ck.bin --set fluid.stiffness=1e3", g_tmp);

@@ -98,6 +98,12 @@ static void test_scene_io(void **state)
     assert_int_equal(sph_world_create(&def, &w), SPH_ERROR_IO);
     assert_non_null(strstr(sph_world_errmsg(w), "no/such/scene.ini"));
     sph_world_destroy(w);
+    /* a directory opens on Linux and fails at the first read */
+    def.scene_path = "scenes";
+    assert_int_equal(sph_world_create(&def, &w), SPH_ERROR_IO);
+    assert_string_equal(sph_world_errmsg(w),
+                        "scenes: cannot read: Is a directory");
+    sph_world_destroy(w);
     /* a definition without any scene */
     def.scene_path = NULL;
     assert_int_equal(sph_world_create(&def, &w), SPH_ERROR_ARGUMENT);

@@ -249,7 +249,7 @@ def test_save_restart_and_reset(hydro, tmp_path):
     assert ok and again.world.step_count == 7 and "at t = " in msg
     again.stop()
 
-    with pytest.raises(SphError, match="cannot read"):
+    with pytest.raises(SphError, match="cannot open"):
         make(hydro, restart=str(tmp_path / "none.ckpt"))
     broken, _ = make(hydro, checkpoint=str(tmp_path / "no" / "dir.ckpt"))
     ok, msg = broken.save()
