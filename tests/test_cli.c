@@ -21,16 +21,22 @@ static const char *cli(void)
     return c ? c : "./sph";
 }
 
-/* Runs `sph args` with stdout and stderr captured; returns the exit
-** status. */
-static int run(const char *args)
+/* Runs `program args` with stdout and stderr captured in g_tmp; returns
+** the exit status. */
+static int run_command(const char *program, const char *args)
 {
     char cmd[3072];
     int rc;
-    snprintf(cmd, sizeof cmd, "%s %s >%s/out.txt 2>%s/err.txt", cli(), args,
-             g_tmp, g_tmp);
+    snprintf(cmd, sizeof cmd, "%s %s >%s/out.txt 2>%s/err.txt", program,
+             args, g_tmp, g_tmp);
     rc = system(cmd);
     return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+/* Runs `sph args`. */
+static int run(const char *args)
+{
+    return run_command(cli(), args);
 }
 
 /* scenes/slabs_2d.ini for `steps` steps of 2e-4 s, a frame every 2 ms,
@@ -234,6 +240,22 @@ static void test_cli_run_outputs(void **state)
     assert_true(len > 400 * 40);
     assert_true(memcmp(csv + len - 11, "</VTKFile>\n", 11) == 0);
     free(csv);
+}
+
+/* An interval far below a step gives a frame each step. Summed frame by
+** frame, the next frame's time had stopped growing (1e-300 is below the
+** rounding of t) and the run hung (SIGTERM waits for the step to end,
+** hence -k: the kill after 5 s more). */
+static void test_cli_tiny_frame_interval(void **state)
+{
+    char args[1200];
+    (void)state;
+    snprintf(args, sizeof args,
+             "-k 5 60 %s scenes/slabs_2d.ini --steps 3 --quiet --set "
+             "output.frame_interval=1e-300 --out %s/tiny", cli(), g_tmp);
+    assert_int_equal(run_command("timeout", args), 0);
+    assert_true(exists("tiny/fluid_000003.vtp"));
+    assert_false(exists("tiny/fluid_000004.vtp"));
 }
 
 /* A shorter run into the directory of a longer one leaves none of the
@@ -552,6 +574,7 @@ int main(void)
         cmocka_unit_test(test_cli_keys_documented),
         cmocka_unit_test(test_cli_bad_arguments),
         cmocka_unit_test(test_cli_run_outputs),
+        cmocka_unit_test(test_cli_tiny_frame_interval),
         cmocka_unit_test(test_cli_obstacle_forces),
         cmocka_unit_test(test_cli_reused_out_dir),
         cmocka_unit_test(test_cli_boundary_frames),

@@ -255,6 +255,15 @@ typedef struct run {
     int checkpoint_failed;   /* the world's message says why */
 } run;
 
+/* The first multiple of interval after t, with 1e-12 of slack for the
+** rounding of t. Computed rather than summed frame by frame, so an
+** interval below the rounding of t cannot stall it (a frame each step
+** then) and a restart lands on the first run's frame times. */
+static double next_frame_time(double t, double interval)
+{
+    return (floor(t / interval * (1 + 1e-12)) + 1) * interval;
+}
+
 /* Whether an obstacle moves now or later: then the boundary goes with
 ** each frame. */
 static int bodies_move(sph_world *w)
@@ -301,8 +310,7 @@ static int outputs_after_step(run *r)
     if (step % r->stats_interval == 0 && !write_row(r))
         return 0;
     if (r->frame_interval > 0 && t >= r->next_frame - 1e-12 * r->next_frame) {
-        while (r->next_frame <= t * (1 + 1e-12))
-            r->next_frame += r->frame_interval;
+        r->next_frame = next_frame_time(t, r->frame_interval);
         return write_frame(r);
     }
     return 1;
@@ -407,9 +415,7 @@ int main(int argc, char **argv)
     r.frame_interval = frame_interval;
     /* frames at the times the first run had them */
     r.next_frame =
-        frame_interval > 0
-            ? (floor(t0 / frame_interval * (1 + 1e-12)) + 1) * frame_interval
-            : 0;
+        frame_interval > 0 ? next_frame_time(t0, frame_interval) : 0;
     r.checkpoint = o.checkpoint;
     r.stats_interval = (int64_t)stats_interval;
     r.last_frame_step = -1;
