@@ -77,22 +77,39 @@ def render_world(world, path, field: str = "density", title: str | None = None,
          path, size)
 
 
+def _chosen(which: str, count: int) -> list[int]:
+    """Frame numbers of `which` (last, all, or "0,10,20") in a series of
+    count frames; ValueError names what is wrong."""
+    if which == "last":
+        return [count - 1]
+    if which == "all":
+        return list(range(count))
+    try:
+        chosen = [int(i) for i in which.split(",")]
+    except ValueError:
+        raise ValueError(f"--frames: expected last, all or frame numbers "
+                         f"like 0,10,20, got '{which}'") from None
+    for i in chosen:
+        if not 0 <= i < count:
+            raise ValueError(f"--frames: no frame {i}: the run has frames "
+                             f"0 to {count - 1}")
+    return chosen
+
+
 def render_run(directory, field: str = "density", which: str = "last",
                out=None, gif: bool = False, size: float = 8.0) -> list:
     """Pictures of a run's frames; returns the files written."""
     from .vtk import frames, read_pvd, read_vtp
     directory = pathlib.Path(directory)
-    out = pathlib.Path(out) if out else directory / "png"
-    out.mkdir(parents=True, exist_ok=True)
+    if not (directory / "particles.pvd").is_file():
+        raise ValueError(f"{directory}: no particles.pvd (not an output "
+                         "directory of ./sph)")
     series = frames(directory)
     if not series:
-        raise SystemExit(f"{directory}: no frames")
-    if which == "last":
-        chosen = [len(series) - 1]
-    elif which == "all":
-        chosen = list(range(len(series)))
-    else:
-        chosen = [int(i) for i in which.split(",")]
+        raise ValueError(f"{directory}: no frames")
+    chosen = _chosen(which, len(series))
+    out = pathlib.Path(out) if out else directory / "png"
+    out.mkdir(parents=True, exist_ok=True)
     # the boundary is part 1 of the series: boundary.vtp at every time, or
     # (dynamic walls, moving obstacles) a frame of its own beside each
     walls = [f for _, part, f in read_pvd(directory / "particles.pvd")
@@ -133,7 +150,12 @@ def main(argv=None) -> int:
     ap.add_argument("--gif", action="store_true", help="also an animation")
     ap.add_argument("--size", type=float, default=8.0, help="width [inch]")
     a = ap.parse_args(argv)
-    for p in render_run(a.run, a.field, a.frames, a.out, a.gif, a.size):
+    try:
+        written = render_run(a.run, a.field, a.frames, a.out, a.gif, a.size)
+    except ValueError as e:
+        print(f"render: {e}", file=sys.stderr)
+        return 2
+    for p in written:
         print(p)
     return 0
 

@@ -121,7 +121,9 @@ def main(argv=None) -> int:
                                  description=__doc__.split("\n\n")[0])
     ap.add_argument("scene")
     ap.add_argument("--key", required=True, help="section.key to vary")
-    ap.add_argument("--values", required=True, help="comma-separated values")
+    ap.add_argument("--values", required=True,
+                    help="comma-separated values (--values=-1,2 when the "
+                    "first starts with a minus)")
     ap.add_argument("--column", default="avg_density_error",
                     help=f"one of {', '.join(COLUMNS)}, or with obstacles "
                     "obstacle_K_force_x, _y, _z, obstacle_K_torque_x, _y, "

@@ -50,7 +50,10 @@ def read_vtp(path) -> dict[str, np.ndarray]:
 def read_pvd(path) -> list[tuple[float, int, pathlib.Path]]:
     """(time, part, file) of every data set of a .pvd series, in order."""
     path = pathlib.Path(path)
-    root = ET.parse(path).getroot()
+    try:
+        root = ET.parse(path).getroot()
+    except ET.ParseError as e:
+        raise ValueError(f"{path}: not a whole .pvd series ({e})") from None
     return [(float(d.get("timestep")), int(d.get("part", "0")),
              path.parent / d.get("file"))
             for d in root.iter("DataSet")]

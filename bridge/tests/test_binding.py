@@ -93,6 +93,32 @@ def test_dynamic_wall_frames(hydro, cli, tmp_path):
     assert render_run(out, "pressure")[0].exists()
 
 
+def test_render_refuses_bad_input(hydro, cli, tmp_path, capsys):
+    """The renderer's command line names what is wrong and exits 2, and
+    writes no picture folder: a folder without a series, frame numbers it
+    lacks, a damaged series."""
+    from sph_bridge.render import main as render
+    run = tmp_path / "run"
+    subprocess.run([str(cli), str(hydro), "--steps", "2", "--quiet", "--set",
+                    "output.frame_interval=1e-9", "--out", str(run)],
+                   check=True)                # frames 0, 1, 2
+    cases = [([str(tmp_path)], "no particles.pvd"),
+             ([str(run), "--frames", "0,x"], "expected last, all or frame"),
+             ([str(run), "--frames", "3"], "no frame 3: the run has frames "
+                                           "0 to 2")]
+    for argv, want in cases:
+        assert render(argv) == 2
+        assert want in capsys.readouterr().err
+    assert not (tmp_path / "png").exists() and not (run / "png").exists()
+    assert render([str(run), "--frames", "0,2"]) == 0
+    assert sorted(p.name for p in (run / "png").iterdir()) == [
+        "density_000000.png", "density_000002.png"]
+    pvd = run / "particles.pvd"
+    pvd.write_bytes(pvd.read_bytes()[:-40])
+    assert render([str(run)]) == 2
+    assert "particles.pvd: not a whole .pvd series" in capsys.readouterr().err
+
+
 def test_errors_raise_with_message(hydro, tmp_path):
     with pytest.raises(SphError) as e:
         World(hydro, overrides=["fluid.stiffness=soft"])
