@@ -73,30 +73,49 @@ static int32_t resolve_threads(int32_t asked)
 
 /* ---- creation ---------------------------------------------------------- */
 
-/* Reads path whole, in blocks (so pipes and files whose size ftell
-** cannot tell read too), into a NUL-terminated block of the world's
-** allocator; *size its bytes before the NUL. */
+/* The size of an open file by seeking to its end, or -1 where it cannot
+** seek (a pipe); the stream is back at its start. Only a hint: a
+** directory's is LONG_MAX on Linux, and a file may grow meanwhile. */
+static long size_hint(FILE *f)
+{
+    long end = fseek(f, 0, SEEK_END) == 0 ? ftell(f) : -1;
+    if (fseek(f, 0, SEEK_SET) != 0)
+        end = -1;
+    return end;
+}
+
+/* Reads path whole, in blocks (so pipes read too, and a directory fails
+** at its first read), into a NUL-terminated block of the world's
+** allocator; *size its bytes before the NUL. Past the first block the
+** size the file had at opening is allocated at once, so a large
+** checkpoint takes its size once, not up to 3 times in doublings. */
 int32_t sph__world_read_file(sph_world *w, const char *path, char **data,
                              size_t *size)
 {
     FILE *f = fopen(path, "rb");
     size_t cap = 4096, len = 0, got;
+    long hint;
     char *buf;
     *data = NULL;
     *size = 0;
     if (!f)
         return sph__world_fail(w, SPH_ERROR_IO, "%s: cannot open: %s", path,
                                strerror(errno));
+    hint = size_hint(f);
     buf = (char *)sph__alloc(&w->alloc, cap);
     while (buf && (got = fread(buf + len, 1, cap - len - 1, f)) > 0) {
         len += got;
         if (len + 1 == cap) {
-            char *bigger = (char *)sph__alloc(&w->alloc, cap * 2);
+            /* hint + 2: room to read the last byte and then see EOF */
+            size_t more = hint >= 0 && (size_t)hint / 2 >= cap
+                              ? (size_t)hint + 2
+                              : cap * 2;
+            char *bigger = (char *)sph__alloc(&w->alloc, more);
             if (bigger)
                 memcpy(bigger, buf, len);
             sph__free(&w->alloc, buf);
             buf = bigger;
-            cap *= 2;
+            cap = more;
         }
     }
     if (!buf) {

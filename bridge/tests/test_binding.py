@@ -119,6 +119,42 @@ def test_render_refuses_bad_input(hydro, cli, tmp_path, capsys):
     assert "particles.pvd: not a whole .pvd series" in capsys.readouterr().err
 
 
+def test_reads_from_pipes(hydro, tmp_path):
+    """The library reads a scene and a checkpoint from a FIFO, which has
+    no size to seek to (its reader grows in blocks), and the restored
+    world steps on as the saved one: a checkpoint of several blocks
+    (800 particles, over 4 KiB)."""
+    import os
+    import threading
+
+    def through_fifo(name: str, data: bytes):
+        fifo = tmp_path / name
+        os.mkfifo(fifo)
+        # a daemon: should the library not open the FIFO, its writer
+        # must not keep pytest from exiting
+        writer = threading.Thread(target=fifo.write_bytes, args=(data,),
+                                  daemon=True)
+        writer.start()
+        return fifo, writer
+
+    ckpt = tmp_path / "w.ckpt"
+    with World(hydro) as w:
+        w.step(3)
+        w.save(ckpt)
+        w.step(2)
+        want = w.positions()
+    assert ckpt.stat().st_size > 3 * 4096
+    fifo, writer = through_fifo("scene", hydro.read_bytes())
+    with World(fifo) as again:
+        writer.join(10)
+        fifo, writer = through_fifo("ckpt", ckpt.read_bytes())
+        again.restore(fifo)
+        writer.join(10)
+        assert again.step_count == 3
+        again.step(2)
+        assert again.positions().tobytes() == want.tobytes()
+
+
 def test_errors_raise_with_message(hydro, tmp_path):
     with pytest.raises(SphError) as e:
         World(hydro, overrides=["fluid.stiffness=soft"])
