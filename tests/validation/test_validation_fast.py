@@ -133,3 +133,16 @@ def test_wave_maker():
     assert abs(m["k_ratio"] - 1) <= 0.10, m["k_ratio"]
     still = wave.measure(ts, gauges, eta, (-1.5, 0.0))
     assert np.max(still["ratio"]) < 0.15, still["ratio"]
+
+
+def test_unknown_case_refused(tmp_path, capsys):
+    """validate.py names a case it does not have (and lists those it has)
+    before it runs or writes anything."""
+    import pytest
+    import validate
+    with pytest.raises(SystemExit) as e:
+        validate.main(["--cases", "report,dambreak", "--out",
+                       str(tmp_path / "v")])
+    assert e.value.code == 2
+    assert "no case dambreak (cases: dam_break," in capsys.readouterr().err
+    assert not (tmp_path / "v").exists()

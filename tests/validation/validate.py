@@ -43,6 +43,10 @@ def main(argv=None) -> int:
     ap.add_argument("--cases", default=",".join(CASES))
     ap.add_argument("--threads", type=int, default=0)
     a = ap.parse_args(argv)
+    unknown = [c for c in a.cases.split(",") if c not in CASES]
+    if unknown:
+        ap.error(f"--cases: no case {', '.join(unknown)} (cases: "
+                 f"{', '.join(CASES)})")
     out = pathlib.Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     from sph_bridge.binding import version
