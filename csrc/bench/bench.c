@@ -29,6 +29,7 @@
 
 #include "sph.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -353,6 +354,53 @@ static int solver_table(const char *cases, const char *csv_path,
     return csv ? fclose(csv) == 0 : 1;
 }
 
+/* Whether every name in the comma-separated list is a case of either
+** table; else says which is not and lists them. */
+static int known_cases(const char *list)
+{
+    const char *p = list;
+    int k;
+    while (*p) {
+        size_t n = strcspn(p, ",");
+        int found = 0;
+        for (k = 0; k < CASE_COUNT; k++)
+            found |= strlen(CASES[k].name) == n &&
+                     strncmp(CASES[k].name, p, n) == 0;
+        for (k = 0; k < SOLVER_CASE_COUNT; k++)
+            found |= strlen(SOLVER_CASES[k].name) == n &&
+                     strncmp(SOLVER_CASES[k].name, p, n) == 0;
+        if (!found) {
+            fprintf(stderr, "bench: --cases: no case '%.*s'; cases:", (int)n,
+                    p);
+            for (k = 0; k < CASE_COUNT; k++)
+                fprintf(stderr, " %s", CASES[k].name);
+            for (k = 0; k < SOLVER_CASE_COUNT; k++)
+                fprintf(stderr, " %s", SOLVER_CASES[k].name);
+            fprintf(stderr, "\n");
+            return 0;
+        }
+        p += n + (p[n] == ',');
+    }
+    return 1;
+}
+
+/* A whole decimal integer in [lo, hi] at s, else 0 with a message. */
+static int whole_number(const char *opt, const char *s, long lo, long hi,
+                        long *out)
+{
+    char *end;
+    long v;
+    errno = 0;
+    v = strtol(s, &end, 10);
+    if (end == s || *end || errno || v < lo || v > hi) {
+        fprintf(stderr, "bench: %s: expected a whole number from %ld to %ld, "
+                        "got '%s'\n", opt, lo, hi, s);
+        return 0;
+    }
+    *out = v;
+    return 1;
+}
+
 int main(int argc, char **argv)
 {
     const char *csv_path = "build/bench.csv", *cases = NULL;
@@ -369,19 +417,39 @@ int main(int argc, char **argv)
             solver_csv = argv[++i];
         } else if (strcmp(argv[i], "--cases") == 0 && i + 1 < argc) {
             cases = argv[++i];
+            if (!known_cases(cases))
+                return 2;
         } else if (strcmp(argv[i], "--scale") == 0 && i + 1 < argc) {
-            scale = atof(argv[++i]);
+            char *end;
+            const char *s = argv[++i];
+            scale = strtod(s, &end);
+            if (end == s || *end || !(scale > 0) || scale > 1e3) {
+                fprintf(stderr, "bench: --scale: expected a factor > 0 "
+                                "and <= 1000, got '%s'\n", s);
+                return 2;
+            }
         } else if (strcmp(argv[i], "--repeat") == 0 && i + 1 < argc) {
-            repeat = atoi(argv[++i]);
-            repeat = repeat < 1 ? 1 : repeat > MAX_REPEAT ? MAX_REPEAT
-                                                          : repeat;
+            long v;
+            if (!whole_number("--repeat", argv[++i], 1, MAX_REPEAT, &v))
+                return 2;
+            repeat = (int)v;
         } else if (strcmp(argv[i], "--threads") == 0 && i + 1 < argc) {
-            char *s = argv[++i], *end;
-            while (*s && nthreads < 16) {
-                threads[nthreads++] = (int)strtol(s, &end, 10);
-                s = *end == ',' ? end + 1 : end;
-                if (end == s && *s)
-                    break;
+            char list[256], *s;
+            snprintf(list, sizeof list, "%s", argv[++i]);
+            for (s = strtok(list, ","); s; s = strtok(NULL, ",")) {
+                long v;
+                if (nthreads == 16) {
+                    fprintf(stderr, "bench: --threads: at most 16 counts\n");
+                    return 2;
+                }
+                if (!whole_number("--threads", s, 1, 4096, &v))
+                    return 2;
+                threads[nthreads++] = (int)v;
+            }
+            if (nthreads == 0) {
+                fprintf(stderr, "bench: --threads: expected counts like "
+                                "1,2\n");
+                return 2;
             }
         } else {
             fprintf(stderr,
