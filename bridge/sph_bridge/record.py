@@ -27,6 +27,7 @@ import pathlib
 import sys
 import time
 
+from . import options
 from .binding import BOUNDARY, SphError, World
 from .pointcloud import CloudPacker, make_cloud, point_fields, rosbags_family
 from .wrench import make_wrench
@@ -108,7 +109,9 @@ def record(scene, bag_dir, steps=None, end_time=None, every: int = 1,
            overrides=(), topic="/sph/particles", frame_id="sph",
            threads: int = 0, restart=None) -> int:
     """Runs the scene (from the checkpoint restart, if given) and records
-    it; returns the number of clouds."""
+    it; returns the number of clouds. every < 1 raises ValueError."""
+    if every < 1:
+        raise ValueError(f"every: expected >= 1 steps, got {every}")
     w = World(scene, overrides=list(overrides), threads=threads)
     try:
         if restart is not None:
@@ -147,13 +150,14 @@ def main(argv=None) -> int:
     ap.add_argument("scene")
     ap.add_argument("bag_dir", help="new directory for the bag")
     g = ap.add_mutually_exclusive_group()
-    g.add_argument("--steps", type=int)
-    g.add_argument("--end-time", type=float)
-    ap.add_argument("--every", type=int, default=1, help="a cloud every K steps")
+    g.add_argument("--steps", type=options.count)
+    g.add_argument("--end-time", type=options.time_s)
+    ap.add_argument("--every", type=options.positive_count, default=1,
+                    help="a cloud every K steps")
     ap.add_argument("--set", action="append", default=[], dest="sets")
     ap.add_argument("--topic", default="/sph/particles")
     ap.add_argument("--frame-id", default="sph")
-    ap.add_argument("--threads", type=int, default=0)
+    ap.add_argument("--threads", type=options.threads, default=0)
     ap.add_argument("--restart", help="a checkpoint of the scene to start from")
     a = ap.parse_args(argv)
     if pathlib.Path(a.bag_dir).exists():

@@ -16,6 +16,8 @@ import sys
 
 import numpy as np
 
+from . import options
+
 FIELDS = ("density", "pressure", "speed")
 
 
@@ -148,7 +150,8 @@ def main(argv=None) -> int:
                     help="last, all, or frame numbers like 0,10,20")
     ap.add_argument("--out", help="directory for the pictures (RUN/png)")
     ap.add_argument("--gif", action="store_true", help="also an animation")
-    ap.add_argument("--size", type=float, default=8.0, help="width [inch]")
+    ap.add_argument("--size", type=options.positive, default=8.0,
+                    help="width [inch]")
     a = ap.parse_args(argv)
     try:
         written = render_run(a.run, a.field, a.frames, a.out, a.gif, a.size)

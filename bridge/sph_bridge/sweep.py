@@ -21,6 +21,7 @@ import csv
 import pathlib
 import sys
 
+from . import options
 from .binding import SphError, Stats, UnstableError, World
 
 COLUMNS = [name for name, _ in Stats._fields_
@@ -70,7 +71,9 @@ def sweep(scene, key: str, values, column: str = "avg_density_error",
           threads: int = 0, title: str | None = None):
     """Runs every value; writes the CSV and the overlay plot; returns
     {value: (rows, status)} and the files written. A column the scene
-    does not have raises ValueError before anything runs."""
+    does not have, or every < 1, raises ValueError before anything runs."""
+    if every < 1:
+        raise ValueError(f"every: expected >= 1 steps, got {every}")
     with World(scene, overrides=list(sets)) as w:
         columns = COLUMNS + obstacle_columns(w.body_count - 1)
     if column not in columns:
@@ -131,11 +134,12 @@ def main(argv=None) -> int:
     ap.add_argument("--set", action="append", default=[], dest="sets",
                     metavar="SECTION.KEY=VALUE")
     g = ap.add_mutually_exclusive_group()
-    g.add_argument("--steps", type=int)
-    g.add_argument("--end-time", type=float)
-    ap.add_argument("--every", type=int, default=1, help="rows every N steps")
+    g.add_argument("--steps", type=options.count)
+    g.add_argument("--end-time", type=options.time_s)
+    ap.add_argument("--every", type=options.positive_count, default=1,
+                    help="rows every N steps")
     ap.add_argument("--out", default="out/sweep")
-    ap.add_argument("--threads", type=int, default=0)
+    ap.add_argument("--threads", type=options.threads, default=0)
     a = ap.parse_args(argv)
     try:
         results, files = sweep(a.scene, a.key, a.values.split(","),

@@ -176,6 +176,27 @@ def test_cli_refuses_existing(hydro, tmp_path, capsys):
     assert "4 clouds" in capsys.readouterr().out
 
 
+@pytest.mark.parametrize("option, value, want", [
+    ("--steps", "-3", "expected a whole number >= 0"),
+    ("--every", "0", "expected a whole number >= 1"),
+    ("--end-time", "nan", "expected a time >= 0 in s"),
+    ("--threads", "-2", "expected a thread count from 0 (default) to 4096")])
+def test_cli_refuses_bad_counts(hydro, tmp_path, capsys, option, value, want):
+    """A count or time out of range stops the command line before a world
+    or a bag exists (--every 0 had divided by zero in a half-written bag;
+    --steps -3 and --end-time nan had recorded one cloud)."""
+    bag = tmp_path / "bag"
+    with pytest.raises(SystemExit) as e:
+        main([str(hydro), str(bag), option, value])
+    assert e.value.code == 2
+    assert f"argument {option}: {want}, got '{value}'" in \
+        capsys.readouterr().err
+    assert not bag.exists()
+    with pytest.raises(ValueError, match="every: expected >= 1"):
+        record(hydro, bag, steps=2, every=0)
+    assert not bag.exists()
+
+
 def slab_path(scene, overrides, u0):
     """The boundary at t = 0 of the slab tank with the overrides (live,
     its slab moving now or later, at velocity u0 now), the slab's mask

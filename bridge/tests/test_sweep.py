@@ -50,3 +50,13 @@ def test_unknown_column_refused_before_running(slab_tank, tmp_path, capsys):
                  str(out)]) == 2
     assert "'speed' is not one of" in capsys.readouterr().err
     assert not out.exists()
+    # counts out of range (record's test has the others)
+    with pytest.raises(SystemExit):
+        main([str(slab_tank), "--key", "fluid.viscosity", "--values", "1e-3",
+              "--every", "0", "--out", str(out)])
+    assert "argument --every: expected a whole number >= 1, got '0'" in \
+        capsys.readouterr().err
+    with pytest.raises(ValueError, match="every: expected >= 1"):
+        sweep(slab_tank, "fluid.viscosity", ["1e-3"], steps=5, every=0,
+              out=out)
+    assert not out.exists()
