@@ -39,6 +39,7 @@ from dataclasses import dataclass, field
 from cyclonedds.idl import IdlStruct
 from cyclonedds.idl.types import int32, sequence, uint8, uint32
 
+from . import options
 from .binding import BOUNDARY, SphError, World
 from .pointcloud import FIELD_NAMES, FLOAT32, POINT_STEP, CloudPacker
 
@@ -206,19 +207,26 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m sph_bridge.dds",
                                  description=__doc__.split("\n\n")[0])
     ap.add_argument("scene")
-    ap.add_argument("--rate", type=float, default=30.0, help="clouds per s")
-    ap.add_argument("--steps-per-publish", type=int, default=10)
-    ap.add_argument("--count", type=int, default=0, help="stop after N (0: never)")
+    ap.add_argument("--rate", type=options.positive, default=30.0,
+                    help="clouds per s")
+    ap.add_argument("--steps-per-publish", type=options.positive_count,
+                    default=10)
+    ap.add_argument("--count", type=options.count, default=0,
+                    help="stop after N (0: never)")
     ap.add_argument("--topic", default="/sph/particles")
     ap.add_argument("--boundary-topic", default="/sph/boundary")
     ap.add_argument("--frame-id", default="sph")
     ap.add_argument("--best-effort", action="store_true")
-    ap.add_argument("--wait-subscriber", type=float, default=0.0,
+    ap.add_argument("--wait-subscriber", type=options.time_s, default=0.0,
                     help="seconds to wait for a subscriber before sending")
     ap.add_argument("--set", action="append", default=[], dest="sets")
     ap.add_argument("--restart", help="a checkpoint of the scene to start from")
     a = ap.parse_args(argv)
-    w = World(a.scene, overrides=a.sets)
+    try:
+        w = World(a.scene, overrides=a.sets)
+    except SphError as e:
+        print(f"dds: {e.message}", file=sys.stderr)
+        return 2
     if a.restart:
         try:
             w.restore(a.restart)

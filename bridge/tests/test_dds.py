@@ -167,6 +167,24 @@ def test_main_restarts_from_a_checkpoint(hydro, tmp_path, monkeypatch,
     assert "hydro.ckpt" in capsys.readouterr().err and made == []
 
 
+def test_main_refuses_bad_input(hydro, tmp_path, monkeypatch, capsys):
+    """A bad scene, and a rate, step count or wait out of range, exit 2
+    with a line before any publisher is made (the scene had ended in a
+    traceback, --rate 0 in a division by zero)."""
+    made = []
+    monkeypatch.setattr(dds, "DdsPublisher",
+                        lambda *a, **kw: made.append(a))
+    assert dds.main([str(tmp_path / "none.ini")]) == 2
+    assert "none.ini: cannot open" in capsys.readouterr().err
+    for option, value in (("--rate", "0"), ("--steps-per-publish", "0"),
+                          ("--count", "-1"), ("--wait-subscriber", "inf")):
+        with pytest.raises(SystemExit) as e:
+            dds.main([str(hydro), option, value])
+        assert e.value.code == 2
+        assert f"argument {option}: expected" in capsys.readouterr().err
+    assert made == []
+
+
 def test_wrench_cdr_matches_ros():
     """The obstacle's WrenchStamped_ serialises as rosbags' ROS 2 Jazzy
     geometry_msgs/WrenchStamped does, byte for byte."""
