@@ -127,9 +127,10 @@ $(VENV)/.stamp: $(REQUIREMENTS) tests/ensure_venv.sh
 
 venv: $(VENV)/.stamp
 
-test-python: all $(VENV)/.stamp test-ros
-	SPH_LIBRARY=$(CURDIR)/$(BUILD)/libsph.so $(VENV)/bin/python -m pytest -q \
-	    bridge/tests tests/validation tests/test_readme.py tests/test_install.py \
+test-python: all $(BUILD)/bench $(VENV)/.stamp test-ros
+	SPH_LIBRARY=$(CURDIR)/$(BUILD)/libsph.so SPH_BENCH=$(CURDIR)/$(BUILD)/bench \
+	    $(VENV)/bin/python -m pytest -q bridge/tests tests/validation \
+	    tests/test_readme.py tests/test_install.py tests/test_bench_args.py \
 	    --ignore=bridge/tests/test_node.py
 
 # The rclpy node on ROS 2 Jazzy's own rclpy and Fast DDS (the ros-jazzy-*

@@ -1,0 +1,32 @@
+"""The bench program's command line (csrc/bench/bench.c): a value it
+cannot use is refused with a line naming the option and exit 2, before
+it runs a case or writes its CSV (an unknown case had run nothing and
+printed an empty table; --threads 0 or x had run the default)."""
+
+import os
+import pathlib
+import subprocess
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+BENCH = pathlib.Path(os.environ.get("SPH_BENCH", ROOT / "build" / "bench"))
+
+
+@pytest.mark.parametrize("args, want", [
+    (["--cases", "2d-1e4,nope"], "--cases: no case 'nope'; cases: 2d-1e4"),
+    (["--threads", "0"], "--threads: expected a whole number from 1 to "
+                         "4096, got '0'"),
+    (["--threads", "1,x"], "--threads: expected a whole number from 1 to "
+                           "4096, got 'x'"),
+    (["--repeat", "16"], "--repeat: expected a whole number from 1 to 15, "
+                         "got '16'"),
+    (["--scale", "0"], "--scale: expected a factor > 0 and <= 1000, got '0'"),
+    (["--bogus"], "usage: bench")])
+def test_refused(tmp_path, args, want):
+    csv = tmp_path / "bench.csv"
+    r = subprocess.run([str(BENCH), "--csv", str(csv), *args],
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2
+    assert want in r.stderr and r.stdout == ""
+    assert not csv.exists()
