@@ -354,6 +354,19 @@ static int solver_table(const char *cases, const char *csv_path,
     return csv ? fclose(csv) == 0 : 1;
 }
 
+/* Whether the n characters at p name a case of either table. */
+static int case_named(const char *p, size_t n)
+{
+    int k, found = 0;
+    for (k = 0; k < CASE_COUNT; k++)
+        found |= strlen(CASES[k].name) == n &&
+                 strncmp(CASES[k].name, p, n) == 0;
+    for (k = 0; k < SOLVER_CASE_COUNT; k++)
+        found |= strlen(SOLVER_CASES[k].name) == n &&
+                 strncmp(SOLVER_CASES[k].name, p, n) == 0;
+    return found;
+}
+
 /* Whether every name in the comma-separated list is a case of either
 ** table; else says which is not and lists them. */
 static int known_cases(const char *list)
@@ -362,14 +375,7 @@ static int known_cases(const char *list)
     int k;
     while (*p) {
         size_t n = strcspn(p, ",");
-        int found = 0;
-        for (k = 0; k < CASE_COUNT; k++)
-            found |= strlen(CASES[k].name) == n &&
-                     strncmp(CASES[k].name, p, n) == 0;
-        for (k = 0; k < SOLVER_CASE_COUNT; k++)
-            found |= strlen(SOLVER_CASES[k].name) == n &&
-                     strncmp(SOLVER_CASES[k].name, p, n) == 0;
-        if (!found) {
+        if (!case_named(p, n)) {
             fprintf(stderr, "bench: --cases: no case '%.*s'; cases:", (int)n,
                     p);
             for (k = 0; k < CASE_COUNT; k++)
