@@ -22,6 +22,7 @@ import sys
 import tempfile
 import time
 
+from . import options
 from .binding import World
 from .pointcloud import (POINT_STEP, CloudPacker, make_cloud, pack,
                          rosbags_family)
@@ -138,18 +139,18 @@ def run(n: float, repeat: int, seconds: float):
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m sph_bridge.bench",
                                  description=__doc__.split("\n\n")[0])
-    ap.add_argument("--sizes", default="1e4,1e5,1e6")
-    ap.add_argument("--repeat", type=int, default=21)
-    ap.add_argument("--seconds", type=float, default=3.0,
+    ap.add_argument("--sizes", type=options.sizes, default="1e4,1e5,1e6")
+    ap.add_argument("--repeat", type=options.positive_count, default=21)
+    ap.add_argument("--seconds", type=options.time_s, default=3.0,
                     help="wall time of each end-to-end run")
-    ap.add_argument("--csv", default=None)
+    ap.add_argument("--csv", type=options.writable_file, default=None)
     a = ap.parse_args(argv)
     rows = []
     print(f"{'particles':>9} {'build ms':>9} {'np.pack':>8} {'CDR ms':>8} "
           f"{'DDS ms':>8} {'rclpy':>8} {'ctor':>8} {'publish':>8} "
           f"{'msg/s':>8} "
           f"{'in step':>8}")
-    for n in (float(s) for s in a.sizes.split(",")):
+    for n in a.sizes:
         r = run(n, a.repeat if n < 5e5 else max(5, a.repeat // 4), a.seconds)
         rows.append(r)
         print(f"{r['particles']:>9} {r['build_ms']:>9.3f} {r['pack_ms']:>8.3f} "

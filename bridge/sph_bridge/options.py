@@ -1,11 +1,13 @@
 """Argument types for the command lines of the bridge's tools (record,
-sweep, render): argparse refuses a value outside its range with the
+sweep, render, bench): argparse refuses a value outside its range with the
 option's name, before a tool creates a world or writes a file."""
 
 from __future__ import annotations
 
 import argparse
 import math
+import os
+import tempfile
 
 
 def _number(kind, text: str, what: str, low: float, high: float = math.inf,
@@ -47,3 +49,27 @@ def time_s(text: str) -> float:
 def positive(text: str) -> float:
     """A finite number > 0 (--size)."""
     return _number(float, text, "a number > 0", 0.0, above=True)
+
+
+def sizes(text: str) -> list:
+    """Comma-separated finite numbers > 0 (the bench's --sizes)."""
+    try:
+        return [positive(s) for s in text.split(",")]
+    except argparse.ArgumentTypeError:
+        raise argparse.ArgumentTypeError(
+            f"expected numbers > 0 separated by commas, got '{text}'") \
+            from None
+
+
+def writable_file(text: str) -> str:
+    """A file path in a folder that takes a new file (--csv): tried with
+    a temporary file, before a run whose figures would be lost at the end."""
+    try:
+        if os.path.isdir(text):
+            raise IsADirectoryError(21, "Is a directory")
+        with tempfile.TemporaryFile(dir=os.path.dirname(text) or "."):
+            pass
+    except OSError as e:
+        raise argparse.ArgumentTypeError(
+            f"cannot write '{text}': {e.strerror}") from None
+    return text
