@@ -1,6 +1,7 @@
 """Argument types for the command lines of the bridge's tools (record,
 sweep, render, bench): argparse refuses a value outside its range with the
-option's name, before a tool creates a world or writes a file."""
+option's name, before a tool creates a world or writes a file. And the
+line a tool prints when a file cannot be read or written."""
 
 from __future__ import annotations
 
@@ -73,3 +74,9 @@ def writable_file(text: str) -> str:
         raise argparse.ArgumentTypeError(
             f"cannot write '{text}': {e.strerror}") from None
     return text
+
+
+def os_error(e: OSError) -> str:
+    """The file and the reason of a failed read or write, for one line
+    (the sph command's exit status for it is 1)."""
+    return f"{e.filename}: {e.strerror}" if e.filename else str(e)

@@ -170,6 +170,9 @@ def main(argv=None) -> int:
     except SphError as e:
         print(f"record: {e.message}", file=sys.stderr)
         return 2
+    except OSError as e:
+        print(f"record: {options.os_error(e)}", file=sys.stderr)
+        return 1
     print(f"{a.bag_dir}: {n} clouds on {a.topic}, boundary on /sph/boundary")
     return 0
 

@@ -158,6 +158,9 @@ def main(argv=None) -> int:
     except ValueError as e:
         print(f"render: {e}", file=sys.stderr)
         return 2
+    except OSError as e:
+        print(f"render: {options.os_error(e)}", file=sys.stderr)
+        return 1
     for p in written:
         print(p)
     return 0

@@ -148,6 +148,9 @@ def main(argv=None) -> int:
     except (ValueError, SphError) as e:
         print(f"sweep: {getattr(e, 'message', e)}", file=sys.stderr)
         return 2
+    except OSError as e:
+        print(f"sweep: {options.os_error(e)}", file=sys.stderr)
+        return 1
     for v, (rows, status) in results.items():
         print(f"{a.key}={v}: {len(rows)} rows, {status}")
     for f in files:

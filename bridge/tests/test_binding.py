@@ -113,6 +113,11 @@ def test_render_refuses_bad_input(hydro, cli, tmp_path, capsys):
     assert render([str(run), "--frames", "0,2"]) == 0
     assert sorted(p.name for p in (run / "png").iterdir()) == [
         "density_000000.png", "density_000002.png"]
+    # a picture folder that cannot be made: one line and exit 1, as the
+    # sph command's output folder (it had ended in a traceback)
+    out = run / "stats.csv" / "png"
+    assert render([str(run), "--out", str(out)]) == 1
+    assert capsys.readouterr().err == f"render: {out}: Not a directory\n"
     pvd = run / "particles.pvd"
     pvd.write_bytes(pvd.read_bytes()[:-40])
     assert render([str(run)]) == 2

@@ -176,6 +176,16 @@ def test_cli_refuses_existing(hydro, tmp_path, capsys):
     assert "4 clouds" in capsys.readouterr().out
 
 
+def test_cli_unwritable_bag(hydro, tmp_path, capsys):
+    """A bag folder that cannot be made (here: below a file) is one line
+    naming it and exit 1, as the sph command's output folder (it had
+    ended in a traceback)."""
+    (tmp_path / "file").write_text("")
+    bag = tmp_path / "file" / "bag"
+    assert main([str(hydro), str(bag), "--steps", "1"]) == 1
+    assert capsys.readouterr().err == f"record: {bag}: Not a directory\n"
+
+
 @pytest.mark.parametrize("option, value, want", [
     ("--steps", "-3", "expected a whole number >= 0"),
     ("--every", "0", "expected a whole number >= 1"),

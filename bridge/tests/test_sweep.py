@@ -60,3 +60,14 @@ def test_unknown_column_refused_before_running(slab_tank, tmp_path, capsys):
         sweep(slab_tank, "fluid.viscosity", ["1e-3"], steps=5, every=0,
               out=out)
     assert not out.exists()
+
+
+def test_unwritable_out_refused_before_running(slab_tank, tmp_path, capsys):
+    """An --out folder that cannot be made (below a file) is one line
+    naming it and exit 1, before any run (it had ended in a traceback)."""
+    (tmp_path / "file").write_text("")
+    out = tmp_path / "file" / "sweep"
+    assert main([str(slab_tank), "--key", "fluid.viscosity", "--values",
+                 "1e-3", "--steps", "5", "--out", str(out)]) == 1
+    err = capsys.readouterr()
+    assert err.err == f"sweep: {out}: Not a directory\n" and err.out == ""

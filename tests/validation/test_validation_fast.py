@@ -146,3 +146,16 @@ def test_unknown_case_refused(tmp_path, capsys):
     assert e.value.code == 2
     assert "no case dambreak (cases: dam_break," in capsys.readouterr().err
     assert not (tmp_path / "v").exists()
+
+
+
+def test_unwritable_out_refused(tmp_path, capsys):
+    """An --out folder that cannot be made (below a file) is one line
+    naming it and exit 1, before any case runs (it had been a traceback)."""
+    import validate
+    (tmp_path / "file").write_text("")
+    out = tmp_path / "file" / "v"
+    assert validate.main(["--cases", "report", "--out", str(out)]) == 1
+    err = capsys.readouterr()
+    assert err.err == f"validate: {out}: Not a directory\n"
+    assert "report_ch5" not in err.out

@@ -24,6 +24,7 @@ import time
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 
 import common  # noqa: E402
+from sph_bridge import options  # noqa: E402
 
 CASES = {
     "dam_break": "case_dam_break",
@@ -48,7 +49,11 @@ def main(argv=None) -> int:
         ap.error(f"--cases: no case {', '.join(unknown)} (cases: "
                  f"{', '.join(CASES)})")
     out = pathlib.Path(a.out)
-    out.mkdir(parents=True, exist_ok=True)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        print(f"validate: {options.os_error(e)}", file=sys.stderr)
+        return 1
     from sph_bridge.binding import version
     sections, failed = [], 0
     print(f"{'case':<13} {'figure':<46} {'value':>11}  {'threshold':<22} "
