@@ -9,7 +9,7 @@ figure fails.
         [--threads N]
 
 --quick runs coarser resolutions and shorter times with the same pass
-criteria (for CI); the full run takes about 25 minutes on 2 cores (1498 s
+criteria (for CI); the full run takes about 25 minutes on 2 cores (1506 s
 in the last run; the issue allows 30).
 """
 
