@@ -30,3 +30,16 @@ def test_refused(tmp_path, args, want):
     assert r.returncode == 2
     assert want in r.stderr and r.stdout == ""
     assert not csv.exists()
+
+
+def test_unwritable_solver_csv_refused_before_running(tmp_path):
+    """A --solver-csv path that cannot be written stops the bench before
+    its first table runs (it had been opened only after that table)."""
+    csv, solver = tmp_path / "bench.csv", tmp_path / "missing" / "s.csv"
+    r = subprocess.run([str(BENCH), "--cases", "2d-1e4,dam-wcsph",
+                        "--threads", "1", "--repeat", "1", "--scale", "0.01",
+                        "--csv", str(csv), "--solver-csv", str(solver)],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 1
+    assert f"{solver}: No such file or directory" in r.stderr
+    assert r.stdout == "" and not csv.exists()

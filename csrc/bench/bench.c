@@ -310,30 +310,31 @@ static int run_solver_case(const solver_case *c, int threads, int repeat,
     return 1;
 }
 
-static int solver_table(const char *cases, const char *csv_path,
-                        const int *threads, int nthreads, int repeat)
+/* Whether the solver table runs case k: listed, or by default unless it
+** runs only when named. */
+static int solver_listed(const char *cases, int k)
 {
-    FILE *csv = NULL;
+    return listed(cases, SOLVER_CASES[k].name) &&
+           (cases || !SOLVER_CASES[k].named_only);
+}
+
+/* The solver table into csv, opened by main before any case ran (so a
+** path it cannot write costs no run); closes csv. */
+static int solver_table(const char *cases, FILE *csv, const int *threads,
+                        int nthreads, int repeat)
+{
     int k, i;
+    fprintf(csv, "case,threads,particles,steps,sim_time_s,wall_s,"
+                 "sim_s_per_wall_s,iterations_per_step,"
+                 "max_density_error,bytes_per_particle\n");
+    printf("\ntime to solution: dam break to t = %g s, median "
+           "of %d runs\n", SOLVER_END_TIME, repeat);
+    printf("%-16s %3s %9s %6s %8s %10s %8s %9s %7s\n", "case", "thr",
+           "particles", "steps", "wall s", "sim s/s", "iter/st", "max err",
+           "B/part");
     for (k = 0; k < SOLVER_CASE_COUNT; k++) {
-        if (!listed(cases, SOLVER_CASES[k].name) ||
-            (SOLVER_CASES[k].named_only && !cases))
+        if (!solver_listed(cases, k))
             continue;
-        if (!csv) {
-            csv = fopen(csv_path, "w");
-            if (!csv) {
-                perror(csv_path);
-                return 0;
-            }
-            fprintf(csv, "case,threads,particles,steps,sim_time_s,wall_s,"
-                         "sim_s_per_wall_s,iterations_per_step,"
-                         "max_density_error,bytes_per_particle\n");
-            printf("\ntime to solution: dam break to t = %g s, median "
-                   "of %d runs\n", SOLVER_END_TIME, repeat);
-            printf("%-16s %3s %9s %6s %8s %10s %8s %9s %7s\n", "case",
-                   "thr", "particles", "steps", "wall s", "sim s/s",
-                   "iter/st", "max err", "B/part");
-        }
         for (i = 0; i < nthreads; i++) {
             solver_row r;
             if (!run_solver_case(&SOLVER_CASES[k], threads[i], repeat, &r)) {
@@ -351,7 +352,7 @@ static int solver_table(const char *cases, const char *csv_path,
                     r.iterations, r.density_error, r.bytes_per_particle);
         }
     }
-    return csv ? fclose(csv) == 0 : 1;
+    return fclose(csv) == 0;
 }
 
 /* Whether the n characters at p name a case of either table. */
@@ -413,7 +414,7 @@ int main(int argc, char **argv)
     const char *solver_csv = "build/bench_solvers.csv";
     int threads[16], nthreads = 0, i, k, repeat = 3;
     double scale = 1.0;
-    FILE *csv;
+    FILE *csv, *solver = NULL;
     long cores = sysconf(_SC_NPROCESSORS_ONLN);
 
     for (i = 1; i < argc; i++) {
@@ -470,9 +471,17 @@ int main(int argc, char **argv)
         if (cores > 1)
             threads[nthreads++] = (int)cores;
     }
+    for (k = 0; k < SOLVER_CASE_COUNT && !solver; k++) {
+        if (solver_listed(cases, k) && !(solver = fopen(solver_csv, "w"))) {
+            perror(solver_csv);
+            return 1;
+        }
+    }
     csv = fopen(csv_path, "w");
     if (!csv) {
         perror(csv_path);
+        if (solver)
+            fclose(solver);
         return 1;
     }
     fprintf(csv, "case,threads,particles,steps,particle_steps_per_s,"
@@ -489,8 +498,12 @@ int main(int argc, char **argv)
             continue;
         for (i = 0; i < nthreads; i++) {
             row r;
-            if (!run_case(&CASES[k], threads[i], scale, repeat, &r))
+            if (!run_case(&CASES[k], threads[i], scale, repeat, &r)) {
+                fclose(csv);
+                if (solver)
+                    fclose(solver);
                 return 1;
+            }
             printf("%-7s %3d %9lld %5lld %12.4g %9.1f %9.1f %9.1f %9.1f "
                    "%7.1f\n", r.name, r.threads, r.particles, r.steps, r.pps,
                    r.ns[0], r.ns[1], r.ns[2], r.ns[3], r.bytes_per_particle);
@@ -500,8 +513,12 @@ int main(int argc, char **argv)
                     r.ns[1], r.ns[2], r.ns[3], r.bytes_per_particle);
         }
     }
-    if (fclose(csv) != 0)
+    if (fclose(csv) != 0) {
+        if (solver)
+            fclose(solver);
         return 1;
-    return solver_table(cases, solver_csv, threads, nthreads, repeat) ? 0
-                                                                       : 1;
+    }
+    if (!solver)
+        return 0;
+    return solver_table(cases, solver, threads, nthreads, repeat) ? 0 : 1;
 }
