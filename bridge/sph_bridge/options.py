@@ -6,6 +6,7 @@ line a tool prints when a file cannot be read or written."""
 from __future__ import annotations
 
 import argparse
+import errno
 import math
 import os
 import tempfile
@@ -67,7 +68,7 @@ def writable_file(text: str) -> str:
     a temporary file, before a run whose figures would be lost at the end."""
     try:
         if os.path.isdir(text):
-            raise IsADirectoryError(21, "Is a directory")
+            raise IsADirectoryError(errno.EISDIR, os.strerror(errno.EISDIR))
         with tempfile.TemporaryFile(dir=os.path.dirname(text) or "."):
             pass
     except OSError as e:

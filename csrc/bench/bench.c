@@ -310,6 +310,41 @@ static int run_solver_case(const solver_case *c, int threads, int repeat,
     return 1;
 }
 
+/* The table of ns per particle-step by phase into csv; closes csv. */
+static int phase_table(const char *cases, FILE *csv, const int *threads,
+                       int nthreads, double scale, int repeat, long cores)
+{
+    int k, i;
+    fprintf(csv, "case,threads,particles,steps,particle_steps_per_s,"
+                 "neighbor_ns,density_ns,force_ns,integrate_ns,"
+                 "bytes_per_particle\n");
+    printf("libsph %s bench, %ld cores, median of %d batches; ns per "
+           "particle-step by phase; peak bytes per fluid particle\n",
+           sph_version_string(), cores, repeat);
+    printf("%-7s %3s %9s %5s %12s %9s %9s %9s %9s %7s\n", "case", "thr",
+           "particles", "steps", "p-steps/s", "nbr ns", "dens ns", "force ns",
+           "integ ns", "B/part");
+    for (k = 0; k < CASE_COUNT; k++) {
+        if (!listed(cases, CASES[k].name))
+            continue;
+        for (i = 0; i < nthreads; i++) {
+            row r;
+            if (!run_case(&CASES[k], threads[i], scale, repeat, &r)) {
+                fclose(csv);
+                return 0;
+            }
+            printf("%-7s %3d %9lld %5lld %12.4g %9.1f %9.1f %9.1f %9.1f "
+                   "%7.1f\n", r.name, r.threads, r.particles, r.steps, r.pps,
+                   r.ns[0], r.ns[1], r.ns[2], r.ns[3], r.bytes_per_particle);
+            fflush(stdout);
+            fprintf(csv, "%s,%d,%lld,%lld,%.6g,%.2f,%.2f,%.2f,%.2f,%.1f\n",
+                    r.name, r.threads, r.particles, r.steps, r.pps, r.ns[0],
+                    r.ns[1], r.ns[2], r.ns[3], r.bytes_per_particle);
+        }
+    }
+    return fclose(csv) == 0;
+}
+
 /* Whether the solver table runs case k: listed, or by default unless it
 ** runs only when named. */
 static int solver_listed(const char *cases, int k)
@@ -412,7 +447,7 @@ int main(int argc, char **argv)
 {
     const char *csv_path = "build/bench.csv", *cases = NULL;
     const char *solver_csv = "build/bench_solvers.csv";
-    int threads[16], nthreads = 0, i, k, repeat = 3;
+    int threads[16], nthreads = 0, i, k, repeat = 3, ok;
     double scale = 1.0;
     FILE *csv, *solver = NULL;
     long cores = sysconf(_SC_NPROCESSORS_ONLN);
@@ -478,47 +513,13 @@ int main(int argc, char **argv)
         }
     }
     csv = fopen(csv_path, "w");
-    if (!csv) {
+    if (!csv)
         perror(csv_path);
-        if (solver)
-            fclose(solver);
-        return 1;
-    }
-    fprintf(csv, "case,threads,particles,steps,particle_steps_per_s,"
-                 "neighbor_ns,density_ns,force_ns,integrate_ns,"
-                 "bytes_per_particle\n");
-    printf("libsph %s bench, %ld cores, median of %d batches; ns per "
-           "particle-step by phase; peak bytes per fluid particle\n",
-           sph_version_string(), cores, repeat);
-    printf("%-7s %3s %9s %5s %12s %9s %9s %9s %9s %7s\n", "case", "thr",
-           "particles", "steps", "p-steps/s", "nbr ns", "dens ns", "force ns",
-           "integ ns", "B/part");
-    for (k = 0; k < CASE_COUNT; k++) {
-        if (!listed(cases, CASES[k].name))
-            continue;
-        for (i = 0; i < nthreads; i++) {
-            row r;
-            if (!run_case(&CASES[k], threads[i], scale, repeat, &r)) {
-                fclose(csv);
-                if (solver)
-                    fclose(solver);
-                return 1;
-            }
-            printf("%-7s %3d %9lld %5lld %12.4g %9.1f %9.1f %9.1f %9.1f "
-                   "%7.1f\n", r.name, r.threads, r.particles, r.steps, r.pps,
-                   r.ns[0], r.ns[1], r.ns[2], r.ns[3], r.bytes_per_particle);
-            fflush(stdout);
-            fprintf(csv, "%s,%d,%lld,%lld,%.6g,%.2f,%.2f,%.2f,%.2f,%.1f\n",
-                    r.name, r.threads, r.particles, r.steps, r.pps, r.ns[0],
-                    r.ns[1], r.ns[2], r.ns[3], r.bytes_per_particle);
-        }
-    }
-    if (fclose(csv) != 0) {
-        if (solver)
-            fclose(solver);
-        return 1;
-    }
-    if (!solver)
-        return 0;
-    return solver_table(cases, solver, threads, nthreads, repeat) ? 0 : 1;
+    ok = csv && phase_table(cases, csv, threads, nthreads, scale, repeat,
+                            cores);
+    if (solver && ok)
+        return solver_table(cases, solver, threads, nthreads, repeat) ? 0 : 1;
+    if (solver)
+        fclose(solver);
+    return ok ? 0 : 1;
 }

@@ -148,7 +148,6 @@ def test_unknown_case_refused(tmp_path, capsys):
     assert not (tmp_path / "v").exists()
 
 
-
 def test_unwritable_out_refused(tmp_path, capsys):
     """An --out folder that cannot be made (below a file) is one line
     naming it and exit 1, before any case runs (it had been a traceback)."""
