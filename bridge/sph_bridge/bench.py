@@ -160,11 +160,15 @@ def main(argv=None) -> int:
               f"{r['msgs_per_s']:>8.1f} {100 * r['step_share']:>7.0f}%",
               flush=True)
     if a.csv:
-        with open(a.csv, "w") as f:
-            keys = list(rows[0])
-            f.write(",".join(keys) + "\n")
-            for r in rows:
-                f.write(",".join(f"{r[k]:.6g}" for k in keys) + "\n")
+        try:
+            with options.replaced(a.csv) as tmp, open(tmp, "w") as f:
+                keys = list(rows[0])
+                f.write(",".join(keys) + "\n")
+                for r in rows:
+                    f.write(",".join(f"{r[k]:.6g}" for k in keys) + "\n")
+        except OSError as e:       # the table above keeps the figures
+            print(f"bench: {options.os_error(e)}", file=sys.stderr)
+            return 1
     return 0
 
 

@@ -1,11 +1,13 @@
 """Argument types for the command lines of the bridge's tools (record,
 sweep, render, bench): argparse refuses a value outside its range with the
-option's name, before a tool creates a world or writes a file. And the
-line a tool prints when a file cannot be read or written."""
+option's name, before a tool creates a world or writes a file. The line
+a tool prints when a file cannot be read or written. And whole-file
+writes: a tool's output file appears complete or not at all."""
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import errno
 import math
 import os
@@ -77,7 +79,28 @@ def writable_file(text: str) -> str:
     return text
 
 
-def os_error(e: OSError) -> str:
+def os_error(e: OSError, path=None) -> str:
     """The file and the reason of a failed read or write, for one line
-    (the sph command's exit status for it is 1)."""
-    return f"{e.filename}: {e.strerror}" if e.filename else str(e)
+    (the sph command's exit status for it is 1); path names the file when
+    the error does not (a write deep in a library's buffered file)."""
+    name = e.filename or path
+    return f"{name}: {e.strerror or e}" if name else str(e)
+
+
+@contextlib.contextmanager
+def replaced(path):
+    """Yields PATH.tmp to write in place of path, then renames it over path
+    (as the sph command writes its files): a write that fails part way, a
+    full disk say, leaves path as it was and no .tmp behind, and the error
+    goes on to the caller, naming path if it named no file."""
+    path = os.fspath(path)
+    tmp = path + ".tmp"
+    try:
+        yield tmp
+        os.replace(tmp, path)
+    except BaseException as e:
+        with contextlib.suppress(OSError):
+            os.remove(tmp)
+        if isinstance(e, OSError) and not e.filename:
+            e.filename = path    # a write into an open file names none
+        raise

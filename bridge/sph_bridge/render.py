@@ -63,8 +63,11 @@ def draw(fluid: dict, boundary: dict | None, field: str, title: str,
     ax.set_ylabel("y [m]")
     ax.set_title(title)
     fig.tight_layout()
-    fig.savefig(path, dpi=dpi)
-    plt.close(fig)
+    try:
+        with options.replaced(path) as tmp:
+            fig.savefig(tmp, format="png", dpi=dpi)
+    finally:
+        plt.close(fig)
 
 
 def render_world(world, path, field: str = "density", title: str | None = None,
@@ -135,8 +138,9 @@ def render_run(directory, field: str = "density", which: str = "last",
         imgs = [Image.open(p).convert("P", palette=Image.ADAPTIVE)
                 for p in written]
         g = out / f"{field}.gif"
-        imgs[0].save(g, save_all=True, append_images=imgs[1:], duration=80,
-                     loop=0)
+        with options.replaced(g) as tmp:
+            imgs[0].save(tmp, format="GIF", save_all=True,
+                         append_images=imgs[1:], duration=80, loop=0)
         written.append(g)
     return written
 

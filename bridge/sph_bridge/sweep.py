@@ -86,7 +86,7 @@ def sweep(scene, key: str, values, column: str = "avg_density_error",
         results[v] = run_one(scene, key, v, sets, steps, end_time, every,
                              threads)
     csv_path = out / "sweep.csv"
-    with open(csv_path, "w", newline="") as f:
+    with options.replaced(csv_path) as tmp, open(tmp, "w", newline="") as f:
         wr = csv.writer(f)
         wr.writerow([key, "status"] + columns)
         for v, (rows, status) in results.items():
@@ -115,8 +115,11 @@ def plot(results, key, column, path, title=None):
     if title:
         ax.set_title(title)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    try:
+        with options.replaced(path) as tmp:
+            fig.savefig(tmp, format="png", dpi=110)
+    finally:
+        plt.close(fig)
 
 
 def main(argv=None) -> int:

@@ -43,3 +43,37 @@ def test_tiny_run_writes_csv(tmp_path):
     assert int(rows[0]["particles"]) == 98
     assert int(rows[0]["bytes"]) == 98 * 24
     assert float(rows[0]["msgs_per_s"]) > 0
+
+
+
+#: The bench, with a file-size limit (RLIMIT_FSIZE) of 64 bytes set once
+#: its runs are done (they write bags of their own).
+LIMITED = """import resource, sys
+import sph_bridge.bench as b
+run = b.run
+def limited(*args):
+    row = run(*args)
+    resource.setrlimit(resource.RLIMIT_FSIZE, (64, 64))
+    return row
+b.run = limited
+sys.exit(b.main(sys.argv[1:]))
+"""
+
+
+def test_csv_cut_short(tmp_path):
+    """A CSV whose header alone (131 bytes) exceeds the file-size
+    limit: the table is printed, no truncated CSV is left, and the last
+    line names it, exit 1 (it had been a traceback and a CSV cut at 64
+    bytes)."""
+    import os
+    import subprocess
+    import sys
+    out = tmp_path / "bench.csv"
+    r = subprocess.run(
+        [sys.executable, "-c", LIMITED, "--sizes", "100", "--repeat", "1",
+         "--seconds", "0", "--csv", str(out)], capture_output=True,
+        text=True, env=dict(os.environ, PYTHONDONTWRITEBYTECODE="1"))
+    assert r.returncode == 1
+    assert r.stdout.splitlines()[1].split()[0] == "98"
+    assert r.stderr.splitlines()[-1] == f"bench: {out}: File too large"
+    assert list(tmp_path.iterdir()) == []

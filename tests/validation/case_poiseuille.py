@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from common import Result, Section, VSCENES, World, plt
+from common import Result, Section, VSCENES, World, plt, save
 
 L, F, NU = 1e-3, 1e-4, 1e-6
 UMAX = F * L * L / (8 * NU)
@@ -216,8 +216,7 @@ def case(out, quick: bool, threads: int = 0) -> Section:
     fig.suptitle("Poiseuille start-up: particles (dots), series solution "
                  "(lines), t = " + ", ".join(f"{t:g}" for t in TIMES) + " s")
     fig.tight_layout()
-    fig.savefig(out / "poiseuille.png")
-    p.close(fig)
+    save(fig, out / "poiseuille.png")
 
     fig, ax = p.subplots(figsize=(5.4, 4))
     for t, y, u in lid:
@@ -230,8 +229,7 @@ def case(out, quick: bool, threads: int = 0) -> Section:
                  "series (lines)", fontsize=10)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(out / "couette.png")
-    p.close(fig)
+    save(fig, out / "couette.png")
 
     results = [
         Result("poiseuille", "steady max |u - u_exact| / u_max", steady,

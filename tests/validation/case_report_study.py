@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from common import (Result, Section, VSCENES, UnstableError, World, finish,
-                    plt)
+                    plt, save)
 from sph_bridge.sweep import plot as sweep_plot, run_one
 
 SCENE = VSCENES / "study_2d.ini"
@@ -98,8 +98,7 @@ def case(out, quick: bool, threads: int = 0) -> Section:
         w.close()
     fig.suptitle("Fig. 5.2 (a-c): particles coloured by speed")
     fig.tight_layout()
-    fig.savefig(out / "report_fig5_2_particles.png")
-    p.close(fig)
+    save(fig, out / "report_fig5_2_particles.png")
     files.append("report_fig5_2_particles.png")
     # Fig. 5.3: combinations of dt, viscosity and stiffness
     combos = [("1e-4", "1e-3", "20000"), ("2e-4", "3e-3", "10000"),

@@ -12,6 +12,7 @@ VSCENES = ROOT / "tests" / "validation" / "scenes"
 DATA = ROOT / "tests" / "validation" / "data"   # copied from shared/data
 sys.path.insert(0, str(ROOT / "bridge"))
 
+from sph_bridge import options  # noqa: E402
 from sph_bridge.binding import BOUNDARY, FLUID, UnstableError, World  # noqa: E402,F401
 
 G = 9.81
@@ -60,7 +61,13 @@ def finish(fig, ax, path, title, xlabel, ylabel, legend=True):
         ax.legend(fontsize=8)
     ax.set_title(title)
     fig.tight_layout()
-    fig.savefig(path)
+    save(fig, path)
+
+
+def save(fig, path):
+    """fig as a PNG at path, whole or not at all; closes fig."""
+    with options.replaced(path) as tmp:
+        fig.savefig(tmp, format="png")
     plt().close(fig)
 
 
