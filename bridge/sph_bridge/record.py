@@ -18,12 +18,17 @@ node's ~/save, World.save); --steps then counts the steps after it.
 
 Message stamps, and the bag's timestamps, are the start of recording plus
 the simulated time, so the bag plays back at the simulated pace.
+
+A run that goes unstable, or is stopped with Ctrl-C, leaves a closed bag
+of the clouds before it (exit 2 and 130). A write that fails (a full disk)
+removes the bag it had begun (exit 1): a bag is never left half-written.
 """
 
 from __future__ import annotations
 
 import argparse
 import pathlib
+import shutil
 import sys
 import time
 
@@ -109,7 +114,9 @@ def record(scene, bag_dir, steps=None, end_time=None, every: int = 1,
            overrides=(), topic="/sph/particles", frame_id="sph",
            threads: int = 0, restart=None) -> int:
     """Runs the scene (from the checkpoint restart, if given) and records
-    it; returns the number of clouds. every < 1 raises ValueError."""
+    it; returns the number of clouds. every < 1 raises ValueError. An
+    SphError while stepping (or KeyboardInterrupt) closes the bag with
+    the clouds before it; an OSError removes the bag, if it made it."""
     if every < 1:
         raise ValueError(f"every: expected >= 1 steps, got {every}")
     w = World(scene, overrides=list(overrides), threads=threads)
@@ -124,6 +131,7 @@ def record(scene, bag_dir, steps=None, end_time=None, every: int = 1,
         steps += start
     t_end = end_time if end_time is not None else w.number("simulation.end_time")
     live = w.boundary_live
+    made = not pathlib.Path(bag_dir).exists()
     try:
         with BagRecorder(bag_dir, topic=topic, frame_id=frame_id,
                          obstacles=w.body_count - 1) as bag:
@@ -140,8 +148,20 @@ def record(scene, bag_dir, steps=None, end_time=None, every: int = 1,
             if (w.step_count - start) % every != 0:
                 write()
             return bag.count
+    except OSError:
+        if made:                 # a bag cut short by a failed write
+            shutil.rmtree(bag_dir, ignore_errors=True)
+        raise
     finally:
         w.close()
+
+
+def kept(bag_dir) -> str:
+    """What a stopped recording left, for its message: the bag, closed,
+    if stepping had begun."""
+    if not pathlib.Path(bag_dir).exists():
+        return ""
+    return f"; {bag_dir} holds the clouds recorded before it"
 
 
 def main(argv=None) -> int:
@@ -168,10 +188,13 @@ def main(argv=None) -> int:
         n = record(a.scene, a.bag_dir, a.steps, a.end_time, a.every, a.sets,
                    a.topic, a.frame_id, a.threads, a.restart)
     except SphError as e:
-        print(f"record: {e.message}", file=sys.stderr)
+        print(f"record: {e.message}{kept(a.bag_dir)}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print(f"record: interrupted{kept(a.bag_dir)}", file=sys.stderr)
+        return 130
     except OSError as e:
-        print(f"record: {options.os_error(e)}", file=sys.stderr)
+        print(f"record: {options.os_error(e, a.bag_dir)}", file=sys.stderr)
         return 1
     print(f"{a.bag_dir}: {n} clouds on {a.topic}, boundary on /sph/boundary")
     return 0

@@ -2,6 +2,8 @@
 reader: topic, type, message count, timestamps increasing, metadata
 version 9, offered QoS."""
 
+import os
+
 import numpy as np
 import pytest
 
@@ -184,6 +186,63 @@ def test_cli_unwritable_bag(hydro, tmp_path, capsys):
     bag = tmp_path / "file" / "bag"
     assert main([str(hydro), str(bag), "--steps", "1"]) == 1
     assert capsys.readouterr().err == f"record: {bag}: Not a directory\n"
+
+
+def test_cli_full_disk_removes_bag(hydro, tmp_path):
+    """A write that fails part way (here the file-size limit, RLIMIT_FSIZE,
+    at 100 kB: 4 clouds of the 800 particles at 24 bytes are more) is one
+    line naming the bag and exit 1, and the bag it had begun is gone (it
+    had been left half-written, and the line had named no file)."""
+    import resource
+    import subprocess
+    import sys
+
+    def limit():
+        resource.setrlimit(resource.RLIMIT_FSIZE, (100_000, 100_000))
+    bag = tmp_path / "bag"
+    r = subprocess.run([sys.executable, "-m", "sph_bridge.record",
+                        str(hydro), str(bag), "--steps", "50"],
+                       preexec_fn=limit, capture_output=True, text=True,
+                       env=dict(os.environ, PYTHONDONTWRITEBYTECODE="1"))
+    assert r.returncode == 1
+    assert r.stderr == f"record: {bag}: File too large\n"
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_cli_unstable_keeps_closed_bag(hydro, tmp_path, capsys):
+    """A run that goes unstable leaves a closed bag of the clouds before it,
+    and the line says so. At dt = 2 ms without the adaptive step the column
+    (c = 14 m/s, h = 5 mm: CFL 5.6) blows up at step 4, so the bag holds
+    the start and steps 1 to 3, 2e6 ns apart."""
+    bag = tmp_path / "bag"
+    assert main([str(hydro), str(bag), "--steps", "100",
+                 "--set", "simulation.time_step=2e-3",
+                 "--set", "simulation.adaptive=false"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("record: unstable at step 4,")
+    assert err.endswith(f"; {bag} holds the clouds recorded before it\n")
+    stamps = [t for t, _ in messages_by_topic(bag)["/sph/particles"]]
+    assert np.diff(stamps).tolist() == [2_000_000] * 3
+
+
+def test_cli_interrupt_keeps_closed_bag(hydro, tmp_path, capsys,
+                                        monkeypatch):
+    """Ctrl-C (KeyboardInterrupt in the 6th step) closes the bag with the
+    6 clouds before it and exits 130 with a line, not a traceback."""
+    from sph_bridge.binding import World
+    step, calls = World.step, []
+
+    def step_until_interrupt(self, *args):
+        calls.append(1)
+        if len(calls) == 6:
+            raise KeyboardInterrupt
+        return step(self, *args)
+    monkeypatch.setattr(World, "step", step_until_interrupt)
+    bag = tmp_path / "bag"
+    assert main([str(hydro), str(bag), "--steps", "20"]) == 130
+    assert capsys.readouterr().err == \
+        f"record: interrupted; {bag} holds the clouds recorded before it\n"
+    assert len(messages_by_topic(bag)["/sph/particles"]) == 6
 
 
 @pytest.mark.parametrize("option, value, want", [
