@@ -92,8 +92,10 @@ install: all
 
 # ---- benchmark -----------------------------------------------------------
 
-$(BUILD)/bench: csrc/bench/bench.c $(BUILD)/libsph.a include/sph.h
-	$(CC) $(ALLFLAGS) -o $@ $< $(BUILD)/libsph.a $(LDLIBS)
+$(BUILD)/bench: csrc/bench/bench.c csrc/cli/atomic_file.c csrc/cli/atomic_file.h \
+		$(BUILD)/libsph.a include/sph.h
+	$(CC) $(ALLFLAGS) -o $@ csrc/bench/bench.c csrc/cli/atomic_file.c \
+	    $(BUILD)/libsph.a $(LDLIBS)
 
 bench: $(BUILD)/bench
 	./$(BUILD)/bench --csv $(BUILD)/bench.csv $(BENCH_ARGS)

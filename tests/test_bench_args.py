@@ -43,3 +43,25 @@ def test_unwritable_solver_csv_refused_before_running(tmp_path):
     assert r.returncode == 1
     assert f"{solver}: No such file or directory" in r.stderr
     assert r.stdout == "" and not csv.exists()
+
+
+def test_csv_cut_short_is_not_left(tmp_path):
+    """A CSV write that fails (a file-size limit, RLIMIT_FSIZE, of 64
+    bytes: the header alone is 114) leaves no truncated CSV and no .tmp;
+    the row is printed, the line names the CSV, exit 1 (the bench had
+    left a CSV cut at 64 bytes and exited 1 without a word)."""
+    import resource
+    import signal
+
+    def limit():
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)   # EFBIG, not a kill
+        resource.setrlimit(resource.RLIMIT_FSIZE, (64, 64))
+    csv = tmp_path / "bench.csv"
+    r = subprocess.run([str(BENCH), "--cases", "2d-1e4", "--threads", "1",
+                        "--repeat", "1", "--scale", "0.01", "--csv",
+                        str(csv)], preexec_fn=limit, capture_output=True,
+                       text=True, timeout=120)
+    assert r.returncode == 1
+    assert r.stdout.splitlines()[2].startswith("2d-1e4    1")
+    assert r.stderr == f"bench: {csv}: File too large\n"
+    assert list(tmp_path.iterdir()) == []

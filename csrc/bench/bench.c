@@ -8,6 +8,10 @@
 **     build/bench [--threads 1,2,...] [--cases NAME,...] [--csv PATH]
 **                 [--solver-csv PATH] [--scale F] [--repeat R]
 **
+** Each CSV is written to PATH.tmp and renamed when its table is done
+** (atomic_file.c, as the sph command's files), so a run that fails or is
+** stopped leaves no truncated table; the printed rows keep the figures.
+**
 ** The machine this runs on may be shared and noisy: each case runs R
 ** batches of its timed steps and reports the median batch. Memory is the
 ** allocator's peak over the fluid particles (boundary included in the
@@ -28,6 +32,7 @@
 #define _POSIX_C_SOURCE 200809L
 
 #include "sph.h"
+#include "../cli/atomic_file.h"
 
 #include <errno.h>
 #include <math.h>
@@ -310,12 +315,24 @@ static int run_solver_case(const solver_case *c, int threads, int repeat,
     return 1;
 }
 
-/* The table of ns per particle-step by phase into csv; closes csv. */
-static int phase_table(const char *cases, FILE *csv, const int *threads,
-                       int nthreads, double scale, int repeat, long cores)
+/* Renames csv into place once its table is done; 0, with a line naming
+** it, if a write failed (a full disk). */
+static int commit_csv(atomic_file *csv)
+{
+    if (atomic_commit(csv))
+        return 1;
+    fprintf(stderr, "bench: %s: %s\n", csv->path, strerror(errno));
+    return 0;
+}
+
+/* The table of ns per particle-step by phase into csv; commits csv, or
+** on a failed case removes it. */
+static int phase_table(const char *cases, atomic_file *csv,
+                       const int *threads, int nthreads, double scale,
+                       int repeat, long cores)
 {
     int k, i;
-    fprintf(csv, "case,threads,particles,steps,particle_steps_per_s,"
+    fprintf(csv->f, "case,threads,particles,steps,particle_steps_per_s,"
                  "neighbor_ns,density_ns,force_ns,integrate_ns,"
                  "bytes_per_particle\n");
     printf("libsph %s bench, %ld cores, median of %d batches; ns per "
@@ -330,19 +347,20 @@ static int phase_table(const char *cases, FILE *csv, const int *threads,
         for (i = 0; i < nthreads; i++) {
             row r;
             if (!run_case(&CASES[k], threads[i], scale, repeat, &r)) {
-                fclose(csv);
+                atomic_abort(csv);
                 return 0;
             }
             printf("%-7s %3d %9lld %5lld %12.4g %9.1f %9.1f %9.1f %9.1f "
                    "%7.1f\n", r.name, r.threads, r.particles, r.steps, r.pps,
                    r.ns[0], r.ns[1], r.ns[2], r.ns[3], r.bytes_per_particle);
             fflush(stdout);
-            fprintf(csv, "%s,%d,%lld,%lld,%.6g,%.2f,%.2f,%.2f,%.2f,%.1f\n",
+            fprintf(csv->f,
+                    "%s,%d,%lld,%lld,%.6g,%.2f,%.2f,%.2f,%.2f,%.1f\n",
                     r.name, r.threads, r.particles, r.steps, r.pps, r.ns[0],
                     r.ns[1], r.ns[2], r.ns[3], r.bytes_per_particle);
         }
     }
-    return fclose(csv) == 0;
+    return commit_csv(csv);
 }
 
 /* Whether the solver table runs case k: listed, or by default unless it
@@ -354,12 +372,13 @@ static int solver_listed(const char *cases, int k)
 }
 
 /* The solver table into csv, opened by main before any case ran (so a
-** path it cannot write costs no run); closes csv. */
-static int solver_table(const char *cases, FILE *csv, const int *threads,
-                        int nthreads, int repeat)
+** path it cannot write costs no run); commits csv, or on a failed case
+** removes it. */
+static int solver_table(const char *cases, atomic_file *csv,
+                        const int *threads, int nthreads, int repeat)
 {
     int k, i;
-    fprintf(csv, "case,threads,particles,steps,sim_time_s,wall_s,"
+    fprintf(csv->f, "case,threads,particles,steps,sim_time_s,wall_s,"
                  "sim_s_per_wall_s,iterations_per_step,"
                  "max_density_error,bytes_per_particle\n");
     printf("\ntime to solution: dam break to t = %g s, median "
@@ -373,7 +392,7 @@ static int solver_table(const char *cases, FILE *csv, const int *threads,
         for (i = 0; i < nthreads; i++) {
             solver_row r;
             if (!run_solver_case(&SOLVER_CASES[k], threads[i], repeat, &r)) {
-                fclose(csv);
+                atomic_abort(csv);
                 return 0;
             }
             printf("%-16s %3d %9lld %6lld %8.3f %10.4g %8.1f %8.2f%% %7.1f\n",
@@ -381,13 +400,13 @@ static int solver_table(const char *cases, FILE *csv, const int *threads,
                    r.wall, SOLVER_END_TIME / r.wall, r.iterations,
                    100 * r.density_error, r.bytes_per_particle);
             fflush(stdout);
-            fprintf(csv, "%s,%d,%lld,%lld,%g,%.4f,%.6g,%.2f,%.6g,%.1f\n",
+            fprintf(csv->f, "%s,%d,%lld,%lld,%g,%.4f,%.6g,%.2f,%.6g,%.1f\n",
                     SOLVER_CASES[k].name, threads[i], r.particles, r.steps,
                     SOLVER_END_TIME, r.wall, SOLVER_END_TIME / r.wall,
                     r.iterations, r.density_error, r.bytes_per_particle);
         }
     }
-    return fclose(csv) == 0;
+    return commit_csv(csv);
 }
 
 /* Whether the n characters at p name a case of either table. */
@@ -447,9 +466,9 @@ int main(int argc, char **argv)
 {
     const char *csv_path = "build/bench.csv", *cases = NULL;
     const char *solver_csv = "build/bench_solvers.csv";
-    int threads[16], nthreads = 0, i, k, repeat = 3, ok;
+    int threads[16], nthreads = 0, i, k, repeat = 3, ok, solver = 0;
     double scale = 1.0;
-    FILE *csv, *solver = NULL;
+    atomic_file csv, solver_file;
     long cores = sysconf(_SC_NPROCESSORS_ONLN);
 
     for (i = 1; i < argc; i++) {
@@ -506,20 +525,24 @@ int main(int argc, char **argv)
         if (cores > 1)
             threads[nthreads++] = (int)cores;
     }
-    for (k = 0; k < SOLVER_CASE_COUNT && !solver; k++) {
-        if (solver_listed(cases, k) && !(solver = fopen(solver_csv, "w"))) {
-            perror(solver_csv);
-            return 1;
-        }
+    for (k = 0; k < SOLVER_CASE_COUNT && !solver; k++)
+        solver = solver_listed(cases, k);
+    if (solver && !atomic_open(&solver_file, solver_csv)) {
+        perror(solver_csv);
+        return 1;
     }
-    csv = fopen(csv_path, "w");
-    if (!csv)
+    if (!atomic_open(&csv, csv_path)) {
         perror(csv_path);
-    ok = csv && phase_table(cases, csv, threads, nthreads, scale, repeat,
-                            cores);
+        if (solver)
+            atomic_abort(&solver_file);
+        return 1;
+    }
+    ok = phase_table(cases, &csv, threads, nthreads, scale, repeat, cores);
     if (solver && ok)
-        return solver_table(cases, solver, threads, nthreads, repeat) ? 0 : 1;
+        return solver_table(cases, &solver_file, threads, nthreads, repeat)
+                   ? 0
+                   : 1;
     if (solver)
-        fclose(solver);
+        atomic_abort(&solver_file);
     return ok ? 0 : 1;
 }

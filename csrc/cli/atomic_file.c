@@ -24,12 +24,19 @@ int atomic_open(atomic_file *af, const char *path)
 
 int atomic_commit(atomic_file *af)
 {
-    int ok = !ferror(af->f);
-    ok = (fclose(af->f) == 0) && ok;
+    /* errno of the first failure: a buffered write's (left by the fprintf
+    ** that failed), fclose's flush, or rename's; removing the temporary
+    ** file must not overwrite it */
+    int err = ferror(af->f) ? (errno ? errno : EIO) : 0;
+    if (fclose(af->f) != 0 && !err)
+        err = errno;
     af->f = NULL;
-    if (ok && rename(af->tmp, af->path) == 0)
+    if (!err && rename(af->tmp, af->path) == 0)
         return 1;
+    if (!err)
+        err = errno;
     remove(af->tmp);
+    errno = err;
     return 0;
 }
 

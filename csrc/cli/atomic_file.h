@@ -16,7 +16,7 @@ typedef struct atomic_file {
 /* Opens path.tmp for writing; returns 0 on failure (errno set). */
 int atomic_open(atomic_file *af, const char *path);
 /* Closes and renames into place; returns 0 if any write failed (the
-** temporary file is removed then). */
+** temporary file is removed then, errno that failure's). */
 int atomic_commit(atomic_file *af);
 /* Closes and removes the temporary file. */
 void atomic_abort(atomic_file *af);
