@@ -431,6 +431,74 @@ static void test_cli_io_failure(void **state)
     assert_true(contains("err.txt", "cannot write"));
 }
 
+/* The lines of a text (its newlines). */
+static int lines_in(const char *text)
+{
+    int n = 0;
+    for (; *text; text++)
+        n += *text == '\n';
+    return n;
+}
+
+/* Runs `sph args` under a file-size limit of `blocks` (ulimit -f; SIGXFSZ
+** ignored, so a write past it fails with EFBIG as one on a full disk
+** fails with ENOSPC); asserts exit 1 and that stderr names `file`, File
+** too large. */
+static void run_past_file_limit(int blocks, const char *args,
+                                const char *file)
+{
+    char program[300], want[600], *err;
+    size_t n;
+    snprintf(program, sizeof program, "trap '' XFSZ; ulimit -f %d; exec %s",
+             blocks, cli());
+    assert_int_equal(run_command(program, args), 1);
+    snprintf(want, sizeof want, "sph: cannot write %s/%s: File too large",
+             g_tmp, file);
+    err = slurp_out("err.txt", &n);
+    assert_non_null(err);
+    assert_non_null(strstr(err, want));
+    free(err);
+}
+
+/* A write that fails part way. ulimit -f 36 is 18 kB in dash's 512-byte
+** blocks, 36 kB in bash's 1024: either way the 17 476-byte boundary.vtp
+** fits and the 39 750-byte first fluid frame does not. The line names
+** that file, exit 1, and only whole files are left: the boundary and
+** stats.csv (its header and the start's row, 2 lines), no frame or .tmp.
+** (It had named only the folder.) */
+static void test_cli_full_disk(void **state)
+{
+    char args[600], *csv;
+    size_t n;
+    (void)state;
+    snprintf(args, sizeof args,
+             "scenes/hydrostatic_2d.ini --steps 1 --quiet --out %s/full",
+             g_tmp);
+    run_past_file_limit(36, args, "full/fluid_000000.vtp");
+    assert_true(exists("full/boundary.vtp"));
+    assert_false(exists("full/fluid_000000.vtp"));
+    assert_false(exists("full/fluid_000000.vtp.tmp"));
+    assert_false(exists("full/stats.csv.part"));
+    assert_false(exists("full/particles.pvd"));
+    csv = slurp_out("full/stats.csv", &n);
+    assert_non_null(csv);
+    assert_int_equal(lines_in(csv), 2);
+    free(csv);
+    /* stats.csv's own write failing, 100 steps in (about 205 bytes a row:
+    ** 20 kB against the 4 or 8 kB of ulimit -f 8; the 1377-byte frames
+    ** fit): the line names it and the partial table is removed, while the
+    ** frames before stay, listed in particles.pvd (stats.csv.part had
+    ** been left behind) */
+    snprintf(args, sizeof args,
+             "scenes/single_particle_2d.ini --steps 100 --quiet --set "
+             "output.boundary=false --out %s/full_stats", g_tmp);
+    run_past_file_limit(8, args, "full_stats/stats.csv");
+    assert_false(exists("full_stats/stats.csv"));
+    assert_false(exists("full_stats/stats.csv.part"));
+    assert_true(exists("full_stats/fluid_000000.vtp"));
+    assert_true(exists("full_stats/particles.pvd"));
+}
+
 /* The last line of a text, without its newline (in place). */
 static const char *last_line(char *text)
 {
@@ -583,6 +651,7 @@ int main(void)
         cmocka_unit_test(test_cli_iisph_scene),
         cmocka_unit_test(test_cli_unstable),
         cmocka_unit_test(test_cli_io_failure),
+        cmocka_unit_test(test_cli_full_disk),
         cmocka_unit_test(test_cli_summary),
         cmocka_unit_test(test_cli_restart),
     };

@@ -10,16 +10,23 @@
 #include <sys/stat.h>
 #include <sys/types.h>
 
-int atomic_open(atomic_file *af, const char *path)
+int atomic_open_as(atomic_file *af, const char *path, const char *suffix)
 {
-    if (strlen(path) >= sizeof af->path) {
+    af->f = NULL;
+    if (strlen(path) >= sizeof af->path ||
+        strlen(path) + strlen(suffix) >= sizeof af->tmp) {
         errno = ENAMETOOLONG;
         return 0;
     }
     strcpy(af->path, path);
-    snprintf(af->tmp, sizeof af->tmp, "%s.tmp", path);
+    snprintf(af->tmp, sizeof af->tmp, "%s%s", path, suffix);
     af->f = fopen(af->tmp, "wb");
     return af->f != NULL;
+}
+
+int atomic_open(atomic_file *af, const char *path)
+{
+    return atomic_open_as(af, path, ".tmp");
 }
 
 int atomic_commit(atomic_file *af)
@@ -42,9 +49,11 @@ int atomic_commit(atomic_file *af)
 
 void atomic_abort(atomic_file *af)
 {
+    int err = errno; /* the failure that made the caller give up */
     fclose(af->f);
     af->f = NULL;
     remove(af->tmp);
+    errno = err;
 }
 
 int make_dirs(const char *dir)

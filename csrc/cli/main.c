@@ -329,14 +329,24 @@ static int outputs_at_end(run *r)
 }
 
 /* Why an output could not be written: the checkpoint's message from the
-** library, or the frames' and stats' errno. */
-static void report_write_error(const run *r, const char *dir)
+** library, or the frames' and stats' errno with the file (the folder when
+** it could not be made or cleared). Then stats.csv is closed: whole up to
+** the failure, or, if its own write failed, removed. */
+static void report_write_error(run *r, const char *dir)
 {
+    int err = errno;
     if (r->checkpoint_failed)
         fprintf(stderr, "sph: %s\n", sph_world_errmsg(r->w));
+    else if (r->vtk.failed[0])
+        fprintf(stderr, "sph: cannot write %s: %s\n", r->vtk.failed,
+                strerror(err));
+    else if (r->csv.failed)
+        fprintf(stderr, "sph: cannot write %s: %s\n", r->csv.af.path,
+                strerror(err));
     else
         fprintf(stderr, "sph: cannot write to %s: %s\n", dir,
-                strerror(errno));
+                strerror(err));
+    stats_csv_close(&r->csv);
 }
 
 /* first_step and t0: where this run began (a restart's checkpoint). */
@@ -441,8 +451,6 @@ int main(int argc, char **argv)
                                  wall >= 2 || bodies_move(r.w))) ||
             !write_row(&r) || !write_frame(&r)) {
             report_write_error(&r, dir);
-            if (r.csv.f)
-                stats_csv_close(&r.csv);
             vtk_series_free(&r.vtk);
             sph_world_destroy(r.w);
             return EXIT_FAILURE_OTHER;

@@ -5,38 +5,48 @@
 
 #include <string.h>
 
+/* ok, and c->failed set if not. */
+static int checked(stats_csv *c, int ok)
+{
+    c->failed |= !ok;
+    return ok;
+}
+
 int stats_csv_open(stats_csv *c, const char *dir, const sph_world *w)
 {
     int32_t k;
+    char path[1100];
+    FILE *out;
     memset(c, 0, sizeof *c);
     c->obstacles = sph_world_body_count(w) - 1;
-    snprintf(c->path, sizeof c->path, "%s/stats.csv", dir);
-    snprintf(c->part, sizeof c->part, "%s.part", c->path);
-    c->f = fopen(c->part, "w");
-    if (!c->f)
-        return 0;
-    fprintf(c->f, "step,time,dt,n_fluid,avg_density,max_density,"
-                  "min_density,avg_density_error,max_density_error,"
-                  "kinetic_energy,potential_energy,max_speed,"
-                  "max_acceleration,total_mass,momentum_x,momentum_y,"
-                  "momentum_z,wall_force_x,wall_force_y,wall_force_z,"
-                  "solver_iterations,solver_error");
+    snprintf(path, sizeof path, "%s/stats.csv", dir);
+    if (!atomic_open_as(&c->af, path, ".part"))
+        return checked(c, 0);
+    c->open = 1;
+    out = c->af.f;
+    fprintf(out, "step,time,dt,n_fluid,avg_density,max_density,"
+                 "min_density,avg_density_error,max_density_error,"
+                 "kinetic_energy,potential_energy,max_speed,"
+                 "max_acceleration,total_mass,momentum_x,momentum_y,"
+                 "momentum_z,wall_force_x,wall_force_y,wall_force_z,"
+                 "solver_iterations,solver_error");
     for (k = 1; k <= c->obstacles; k++)
-        fprintf(c->f, ",obstacle_%d_force_x,obstacle_%d_force_y,"
-                      "obstacle_%d_force_z,obstacle_%d_torque_x,"
-                      "obstacle_%d_torque_y,obstacle_%d_torque_z",
+        fprintf(out, ",obstacle_%d_force_x,obstacle_%d_force_y,"
+                     "obstacle_%d_force_z,obstacle_%d_torque_x,"
+                     "obstacle_%d_torque_y,obstacle_%d_torque_z",
                 k, k, k, k, k, k);
-    fputc('\n', c->f);
-    return !ferror(c->f);
+    fputc('\n', out);
+    return checked(c, !ferror(out));
 }
 
 int stats_csv_row(stats_csv *c, sph_world *w)
 {
     sph_stats s;
     int32_t k;
+    FILE *out = c->af.f;
     if (sph_world_stats(w, &s, sizeof s) != SPH_OK)
         return 0;
-    fprintf(c->f,
+    fprintf(out,
             "%lld,%.12g,%.12g,%lld,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,"
             "%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,"
             "%lld,%.12g",
@@ -50,20 +60,17 @@ int stats_csv_row(stats_csv *c, sph_world *w)
         double f[3], t[3];
         if (sph_world_body_force(w, k, f, t) != SPH_OK)
             return 0;
-        fprintf(c->f, ",%.12g,%.12g,%.12g,%.12g,%.12g,%.12g", f[0], f[1],
+        fprintf(out, ",%.12g,%.12g,%.12g,%.12g,%.12g,%.12g", f[0], f[1],
                 f[2], t[0], t[1], t[2]);
     }
-    fputc('\n', c->f);
-    return !ferror(c->f);
+    fputc('\n', out);
+    return checked(c, !ferror(out));
 }
 
 int stats_csv_close(stats_csv *c)
 {
-    int ok;
-    if (!c->f)
+    if (!c->open)
         return 1;
-    ok = !ferror(c->f);
-    ok = (fclose(c->f) == 0) && ok;
-    c->f = NULL;
-    return ok && rename(c->part, c->path) == 0;
+    c->open = 0;
+    return checked(c, atomic_commit(&c->af));
 }

@@ -11,10 +11,10 @@
 #include "sph.h"
 
 typedef struct stats_csv {
-    FILE *f;
+    atomic_file af;    /* stats.csv, written as stats.csv.part */
+    int open;          /* af holds an open file */
     int32_t obstacles; /* columns of the force and torque on each */
-    char path[1024];
-    char part[1040];
+    int failed;        /* a write or the rename failed (errno set then) */
 } stats_csv;
 
 /* Creates dir/stats.csv.part with the header row, which ends with the
@@ -24,7 +24,8 @@ typedef struct stats_csv {
 int stats_csv_open(stats_csv *c, const char *dir, const sph_world *w);
 /* Appends the world's current statistics; 0 on a write error. */
 int stats_csv_row(stats_csv *c, sph_world *w);
-/* Closes and renames to stats.csv; 0 on failure. */
+/* Closes and renames to stats.csv; 0 on failure, when stats.csv.part
+** is removed (a failed write leaves no partial table; errno is kept). */
 int stats_csv_close(stats_csv *c);
 
 #endif

@@ -167,14 +167,23 @@ static int write_array(vtk_series *s, FILE *f, sph_world *w, int32_t kind,
     return 1;
 }
 
+/* 0, with s->failed naming path: a write to path failed (errno set). */
+static int failed(vtk_series *s, const char *path)
+{
+    snprintf(s->failed, sizeof s->failed, "%s", path);
+    return 0;
+}
+
 static int write_vtp(vtk_series *s, const char *path, sph_world *w,
                      int32_t kind)
 {
     atomic_file af;
     int64_t n = sph_world_count(w, kind);
     int k, ok = 1;
-    if (!reserve(s, n > 0 ? n : 1) || !atomic_open(&af, path))
+    if (!reserve(s, n > 0 ? n : 1))
         return 0;
+    if (!atomic_open(&af, path))
+        return failed(s, path);
     write_header(af.f, n);
     for (k = 0; k < ARRAY_COUNT && ok; k++)
         ok = write_array(s, af.f, w, kind, n, k);
@@ -183,17 +192,17 @@ static int write_vtp(vtk_series *s, const char *path, sph_world *w,
         return 0;
     }
     fprintf(af.f, "\n  </AppendedData>\n</VTKFile>\n");
-    return atomic_commit(&af);
+    return atomic_commit(&af) || failed(s, path);
 }
 
-static int write_pvd(const vtk_series *s)
+static int write_pvd(vtk_series *s)
 {
     char path[1100];
     atomic_file af;
     int32_t i;
     snprintf(path, sizeof path, "%s/particles.pvd", s->dir);
     if (!atomic_open(&af, path))
-        return 0;
+        return failed(s, path);
     fprintf(af.f, "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" "
                   "version=\"0.1\" byte_order=\"%s\">\n  <Collection>\n",
             little_endian() ? "LittleEndian" : "BigEndian");
@@ -210,7 +219,7 @@ static int write_pvd(const vtk_series *s)
                           "file=\"" BOUNDARY_NAME "\"/>\n", s->times[i]);
     }
     fprintf(af.f, "  </Collection>\n</VTKFile>\n");
-    return atomic_commit(&af);
+    return atomic_commit(&af) || failed(s, path);
 }
 
 int vtk_write_boundary(vtk_series *s, sph_world *w, int every_frame)

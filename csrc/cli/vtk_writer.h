@@ -22,6 +22,7 @@ typedef struct vtk_series {
     double *times;     /* simulated time of each frame */
     float *fbuf;       /* scratch for the float32 arrays, 3 a particle */
     int64_t buf_n;     /* particles the scratch holds */
+    char failed[1100]; /* the file a write failed on, or "" */
 } vtk_series;
 
 /* Prepares a series in dir (which exists) and removes the frames and
@@ -33,7 +34,8 @@ void vtk_series_free(vtk_series *s);
 ** boundary frame beside each fluid frame from then on. Returns 0 on an
 ** I/O error (errno set). */
 int vtk_write_boundary(vtk_series *s, sph_world *w, int every_frame);
-/* Writes the next fluid frame and rewrites the .pvd; 0 on an I/O error. */
+/* Writes the next fluid frame and rewrites the .pvd; 0 on an I/O error
+** (errno set, and s->failed names the file unless memory ran out). */
 int vtk_write_frame(vtk_series *s, sph_world *w);
 
 #endif
