@@ -265,6 +265,14 @@ static void take(reader *r, void *out, size_t n)
     r->p += n;
 }
 
+/* x with its four bytes in the other order. */
+static int32_t swapped(int32_t x)
+{
+    uint32_t u = (uint32_t)x;
+    return (int32_t)((u >> 24) | ((u >> 8) & 0xff00u) |
+                     ((u & 0xff00u) << 8) | (u << 24));
+}
+
 /* Checks the file's header against the world's; SPH_OK when they match. */
 static int32_t check_header(sph_world *w, const char *path, const header *f,
                             size_t size)
@@ -272,6 +280,11 @@ static int32_t check_header(sph_world *w, const char *path, const header *f,
     header h;
     size_t whole;
     world_header(w, &h);
+    if (f->real_size != h.real_size && swapped(f->real_size) == h.real_size)
+        return sph__world_fail(w, SPH_ERROR_VALUE,
+                               "%s: written on a machine of the other byte "
+                               "order (a checkpoint is for the machine and "
+                               "build that wrote it)", path);
     if (f->real_size != h.real_size)
         return sph__world_fail(w, SPH_ERROR_VALUE,
                                "%s: written by a libsph of %d-byte reals, "

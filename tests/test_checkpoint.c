@@ -312,6 +312,14 @@ static void test_restore_refuses(void **state)
     copy[100] ^= 1; /* a position bit */
     write_all(bad, copy, size);
     refused(a, bad, SPH_ERROR_VALUE, "damaged");
+    /* the size of a real as a machine of the other byte order writes it
+       (it had been taken for a libsph of reals 2^24 times the size) */
+    memcpy(copy, data, size);
+    for (k = 0; k < 4; k++)
+        copy[8 + k] = data[11 - k];
+    write_all(bad, copy, size);
+    refused(a, bad, SPH_ERROR_VALUE, "written on a machine of the other "
+                                     "byte order");
     /* two slots with the same id, sealed again */
     memcpy(copy, data, size);
     memcpy(copy + id_at, copy + id_at + 4, 4);
