@@ -50,7 +50,9 @@ static const key_spec KEYS[] = {
      "support 2 dx); 1.1 makes the gradient exact to 0.4 % on square and "
      "hexagonal packings alike.", SIM(smoothing_ratio)},
     {"simulation", "time_step", KT_NUMBER, NULL, 0, INF, 1, 0, "> 0", "s",
-     "Time step; with adaptive = true the largest step allowed.",
+     "Time step; with adaptive = true the largest step allowed. At "
+     "least end_time / 2^54, under which t + dt would round to t before "
+     "the end.",
      SIM(time_step)},
     {"simulation", "end_time", KT_NUMBER, NULL, 0, INF, 1, 0, "> 0", "s",
      "Simulated time at which a run stops.", SIM(end_time)},
@@ -874,6 +876,27 @@ static int32_t cross_check(const sph_scene *s, const char *container_where,
     return SPH_OK;
 }
 
+/* The clock t += dt (world.c) runs in double precision: once dt is at
+** most half a unit in the last place of t, 2^(e-53) for t in [2^e,
+** 2^(e+1)), t + dt rounds to t (IEEE 754, round to nearest). That happens
+** below t = 2^54 dt at the latest, so a time_step under end_time / 2^54
+** (the largest step, when adaptive) never reaches the end. */
+static int32_t check_clock(const sph_ini *ini, int32_t sim,
+                           const sph_scene *s, sph_error *err)
+{
+    char where[SPH_WHERE_SIZE];
+    if (!(s->end_time > ldexp(s->time_step, 54)))
+        return SPH_OK;
+    sph__ini_where(ini, find_entry(ini, sim, "time_step"), where,
+                   sizeof where);
+    return sph__fail(err, SPH_ERROR_RANGE,
+                     "%s: simulation.time_step: %g s would take %.3g steps "
+                     "to reach simulation.end_time = %g s, more than 2^54: "
+                     "in double precision t + dt stops moving before then",
+                     where, s->time_step, s->end_time / s->time_step,
+                     s->end_time);
+}
+
 /* ---- reading ----------------------------------------------------------- */
 
 static int32_t read_items(parse_ctx *c, sph_allocator *alloc,
@@ -976,6 +999,8 @@ int32_t sph__scene_read(sph_scene *scene, sph_allocator *alloc,
                         (void **)&scene->obstacles, &scene->obstacle_count);
     if (rc == SPH_OK)
         rc = cross_check(scene, container_where, err);
+    if (rc == SPH_OK)
+        rc = check_clock(&ini, sim, scene, err);
 done:
     sph__ini_free(&ini);
     if (rc != SPH_OK)

@@ -254,6 +254,16 @@ static void test_scene_range(void **state)
            "test.ini:2:", "simulation.dimension");
     expect(scene(4, "time_step = -1e-4", NULL), NULL, 0, SPH_ERROR_RANGE,
            "test.ini:4:", "simulation.time_step");
+    /* a step under end_time / 2^54 = 5.55e-18 s, at which t + dt would
+       round to t before the end (scene.c, check_clock; the run had gone on
+       for ever), and one just over it, which is taken */
+    expect(scene(4, "time_step = 1e-30", NULL), NULL, 0, SPH_ERROR_RANGE,
+           "test.ini:4: simulation.time_step: 1e-30 s would take 1e+29 "
+           "steps", "more than 2^54");
+    expect(scene(4, "time_step = 5.5e-18", NULL), NULL, 0, SPH_ERROR_RANGE,
+           "test.ini:4:", "more than 2^54");
+    expect(scene(4, "time_step = 5.6e-18", NULL), NULL, 0, SPH_OK, NULL,
+           NULL);
     expect(scene(9, "viscosity = -1", NULL), NULL, 0, SPH_ERROR_RANGE,
            "test.ini:9:", "fluid.viscosity");
     expect(scene(7, "density = 0", NULL), NULL, 0, SPH_ERROR_RANGE,
