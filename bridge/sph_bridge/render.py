@@ -28,6 +28,16 @@ def _plt():
     return plt
 
 
+def save_png(fig, path, dpi=None) -> None:
+    """fig as a PNG at path, whole or not at all (options.replaced); closes
+    fig either way. dpi None: matplotlib's savefig.dpi."""
+    try:
+        with options.replaced(path) as tmp:
+            fig.savefig(tmp, format="png", dpi=dpi)
+    finally:
+        _plt().close(fig)
+
+
 def _values(arrays: dict, field: str) -> np.ndarray:
     if field == "speed":
         return np.linalg.norm(arrays["velocity"], axis=1)
@@ -63,11 +73,7 @@ def draw(fluid: dict, boundary: dict | None, field: str, title: str,
     ax.set_ylabel("y [m]")
     ax.set_title(title)
     fig.tight_layout()
-    try:
-        with options.replaced(path) as tmp:
-            fig.savefig(tmp, format="png", dpi=dpi)
-    finally:
-        plt.close(fig)
+    save_png(fig, path, dpi)
 
 
 def render_world(world, path, field: str = "density", title: str | None = None,

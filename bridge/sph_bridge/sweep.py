@@ -23,6 +23,7 @@ import sys
 
 from . import options
 from .binding import SphError, Stats, UnstableError, World
+from .render import save_png
 
 COLUMNS = [name for name, _ in Stats._fields_
            if name not in ("momentum", "wall_force")]
@@ -115,11 +116,7 @@ def plot(results, key, column, path, title=None):
     if title:
         ax.set_title(title)
     fig.tight_layout()
-    try:
-        with options.replaced(path) as tmp:
-            fig.savefig(tmp, format="png", dpi=110)
-    finally:
-        plt.close(fig)
+    save_png(fig, path, 110)
 
 
 def main(argv=None) -> int:

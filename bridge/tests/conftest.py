@@ -30,6 +30,28 @@ def cli():
 
 
 @pytest.fixture
+def python_run():
+    """run(args, file_limit=None): `python args` in a process of its own
+    (this environment's Python; no .pyc written), its file-size limit
+    (RLIMIT_FSIZE) set to file_limit bytes, so that a write past it fails
+    with EFBIG as one on a full disk fails with ENOSPC. Returns the
+    CompletedProcess with stdout and stderr as text."""
+    import resource
+    import subprocess
+
+    def run(args, file_limit=None):
+        def limit():
+            if file_limit is not None:
+                resource.setrlimit(resource.RLIMIT_FSIZE,
+                                   (file_limit, file_limit))
+        return subprocess.run(
+            [sys.executable, *map(str, args)], preexec_fn=limit,
+            capture_output=True, text=True,
+            env=dict(os.environ, PYTHONDONTWRITEBYTECODE="1"))
+    return run
+
+
+@pytest.fixture
 def loopback_dds(tmp_path, monkeypatch):
     """CYCLONEDDS_URI for loopback-only unicast discovery."""
     xml = tmp_path / "cyclonedds.xml"

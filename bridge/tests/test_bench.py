@@ -60,19 +60,14 @@ sys.exit(b.main(sys.argv[1:]))
 """
 
 
-def test_csv_cut_short(tmp_path):
+def test_csv_cut_short(tmp_path, python_run):
     """A CSV whose header alone (131 bytes) exceeds the file-size
     limit: the table is printed, no truncated CSV is left, and the last
     line names it, exit 1 (it had been a traceback and a CSV cut at 64
     bytes)."""
-    import os
-    import subprocess
-    import sys
     out = tmp_path / "bench.csv"
-    r = subprocess.run(
-        [sys.executable, "-c", LIMITED, "--sizes", "100", "--repeat", "1",
-         "--seconds", "0", "--csv", str(out)], capture_output=True,
-        text=True, env=dict(os.environ, PYTHONDONTWRITEBYTECODE="1"))
+    r = python_run(["-c", LIMITED, "--sizes", "100", "--repeat", "1",
+                    "--seconds", "0", "--csv", out])
     assert r.returncode == 1
     assert r.stdout.splitlines()[1].split()[0] == "98"
     assert r.stderr.splitlines()[-1] == f"bench: {out}: File too large"

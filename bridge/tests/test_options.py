@@ -3,9 +3,6 @@ render, bench, validate): a file appears complete or not at all."""
 
 import errno
 import os
-import resource
-import subprocess
-import sys
 
 import pytest
 
@@ -33,18 +30,14 @@ def test_replaced_keeps_old_file_on_failure(tmp_path):
     assert sorted(tmp_path.iterdir()) == [path]
 
 
-def test_sweep_plot_cut_short(hydro, tmp_path):
+def test_sweep_plot_cut_short(hydro, tmp_path, python_run):
     """sweep under a file-size limit of 20 kB (RLIMIT_FSIZE): its CSV (6
     rows) fits and is whole; its plot (some 40 kB) does not, so it is
     absent, not a truncated PNG, and the last line names it, exit 1."""
-    def limit():
-        resource.setrlimit(resource.RLIMIT_FSIZE, (20_000, 20_000))
     out = tmp_path / "sweep"
-    r = subprocess.run(
-        [sys.executable, "-m", "sph_bridge.sweep", str(hydro), "--key",
-         "fluid.viscosity", "--values", "1e-3,2e-3", "--steps", "2",
-         "--out", str(out)], preexec_fn=limit, capture_output=True,
-        text=True, env=dict(os.environ, PYTHONDONTWRITEBYTECODE="1"))
+    r = python_run(["-m", "sph_bridge.sweep", hydro, "--key",
+                    "fluid.viscosity", "--values", "1e-3,2e-3", "--steps",
+                    "2", "--out", out], file_limit=20_000)
     png = out / "sweep_avg_density_error.png"
     assert r.returncode == 1
     # (matplotlib may first say it could not save its font cache)

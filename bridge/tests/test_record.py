@@ -2,8 +2,6 @@
 reader: topic, type, message count, timestamps increasing, metadata
 version 9, offered QoS."""
 
-import os
-
 import numpy as np
 import pytest
 
@@ -188,22 +186,14 @@ def test_cli_unwritable_bag(hydro, tmp_path, capsys):
     assert capsys.readouterr().err == f"record: {bag}: Not a directory\n"
 
 
-def test_cli_full_disk_removes_bag(hydro, tmp_path):
+def test_cli_full_disk_removes_bag(hydro, tmp_path, python_run):
     """A write that fails part way (here the file-size limit, RLIMIT_FSIZE,
     at 100 kB: 4 clouds of the 800 particles at 24 bytes are more) is one
     line naming the bag and exit 1, and the bag it had begun is gone (it
     had been left half-written, and the line had named no file)."""
-    import resource
-    import subprocess
-    import sys
-
-    def limit():
-        resource.setrlimit(resource.RLIMIT_FSIZE, (100_000, 100_000))
     bag = tmp_path / "bag"
-    r = subprocess.run([sys.executable, "-m", "sph_bridge.record",
-                        str(hydro), str(bag), "--steps", "50"],
-                       preexec_fn=limit, capture_output=True, text=True,
-                       env=dict(os.environ, PYTHONDONTWRITEBYTECODE="1"))
+    r = python_run(["-m", "sph_bridge.record", hydro, bag, "--steps", "50"],
+                   file_limit=100_000)
     assert r.returncode == 1
     assert r.stderr == f"record: {bag}: File too large\n"
     assert list(tmp_path.iterdir()) == []

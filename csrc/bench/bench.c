@@ -333,8 +333,8 @@ static int phase_table(const char *cases, atomic_file *csv,
 {
     int k, i;
     fprintf(csv->f, "case,threads,particles,steps,particle_steps_per_s,"
-                 "neighbor_ns,density_ns,force_ns,integrate_ns,"
-                 "bytes_per_particle\n");
+                    "neighbor_ns,density_ns,force_ns,integrate_ns,"
+                    "bytes_per_particle\n");
     printf("libsph %s bench, %ld cores, median of %d batches; ns per "
            "particle-step by phase; peak bytes per fluid particle\n",
            sph_version_string(), cores, repeat);
@@ -379,8 +379,8 @@ static int solver_table(const char *cases, atomic_file *csv,
 {
     int k, i;
     fprintf(csv->f, "case,threads,particles,steps,sim_time_s,wall_s,"
-                 "sim_s_per_wall_s,iterations_per_step,"
-                 "max_density_error,bytes_per_particle\n");
+                    "sim_s_per_wall_s,iterations_per_step,"
+                    "max_density_error,bytes_per_particle\n");
     printf("\ntime to solution: dam break to t = %g s, median "
            "of %d runs\n", SOLVER_END_TIME, repeat);
     printf("%-16s %3s %9s %6s %8s %10s %8s %9s %7s\n", "case", "thr",

@@ -12,7 +12,7 @@ VSCENES = ROOT / "tests" / "validation" / "scenes"
 DATA = ROOT / "tests" / "validation" / "data"   # copied from shared/data
 sys.path.insert(0, str(ROOT / "bridge"))
 
-from sph_bridge import options  # noqa: E402
+from sph_bridge.render import save_png  # noqa: E402
 from sph_bridge.binding import BOUNDARY, FLUID, UnstableError, World  # noqa: E402,F401
 
 G = 9.81
@@ -66,9 +66,7 @@ def finish(fig, ax, path, title, xlabel, ylabel, legend=True):
 
 def save(fig, path):
     """fig as a PNG at path, whole or not at all; closes fig."""
-    with options.replaced(path) as tmp:
-        fig.savefig(tmp, format="png")
-    plt().close(fig)
+    save_png(fig, path)
 
 
 def linear_fit(x, y):

@@ -9,7 +9,7 @@ figure fails.
         [--threads N]
 
 --quick runs coarser resolutions and shorter times with the same pass
-criteria (for CI); the full run takes about 25 minutes on 2 cores (1506 s
+criteria (for CI); the full run takes about 25 minutes on 2 cores (1534 s
 in the last run; the issue allows 30).
 """
 
@@ -51,12 +51,8 @@ def main(argv=None) -> int:
     out = pathlib.Path(a.out)
     try:
         out.mkdir(parents=True, exist_ok=True)
-    except OSError as e:
-        print(f"validate: {options.os_error(e)}", file=sys.stderr)
-        return 1
-    try:
         return run(a.cases.split(","), out, a.quick, a.threads)
-    except OSError as e:     # a plot or the report: the lines above stand
+    except OSError as e:  # the folder, a plot or the report (lines stand)
         print(f"validate: {options.os_error(e)}", file=sys.stderr)
         return 1
 
