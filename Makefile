@@ -9,6 +9,7 @@
 #   make bench           benchmark table (build/bench.csv)
 #   make bench-splishsplash  the same cases against SPlisHSPlasH
 #   make validate        validation against experiment and theory
+#   make validate-pysph  case 1's dam break run by PySPH beside libsph
 #   make install         sph, sph.h, libsph.a/.so and libsph.pc under PREFIX
 #   make OPENMP=0        serial library
 #   make CC=clang        any C99 compiler with OpenMP
@@ -46,7 +47,7 @@ HEADERS := include/sph.h $(wildcard csrc/*.h) $(wildcard csrc/cli/*.h)
 TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 
-.PHONY: test-clang install fuzz bench-bridge bench-splishsplash scene-docs all test test-c test-python test-ros asan bench validate clean cmocka venv
+.PHONY: test-clang install fuzz bench-bridge bench-splishsplash validate-pysph scene-docs all test test-c test-python test-ros asan bench validate clean cmocka venv
 
 all: $(SPH_BIN) $(BUILD)/libsph.a $(BUILD)/libsph.so
 
@@ -170,6 +171,21 @@ $(SPLASH_VENV)/.stamp: tests/bench/requirements-splishsplash.txt tests/ensure_ve
 bench-splishsplash: $(BUILD)/bench $(SPLASH_VENV)/.stamp
 	$(SPLASH_VENV)/bin/python tests/bench/splishsplash.py \
 	    --bench $(BUILD)/bench $(SPLASH_ARGS)
+
+# Case 1's dam break run by PySPH beside libsph, same front and figures
+# (tests/validation/pysph_dam_break.py; PySPH in an environment of its own,
+# built from its source package against the pinned build requirements).
+PYSPH_VENV := $(BUILD)/venv-pysph
+$(PYSPH_VENV)/.stamp: tests/validation/requirements-pysph.txt tests/ensure_venv.sh
+	@sh tests/ensure_venv.sh $(PYTHON) $(PYSPH_VENV) $<
+	$(PYSPH_VENV)/bin/python -m pip install -q --disable-pip-version-check \
+	    --no-build-isolation pysph==1.0b2
+	@touch $@
+
+validate-pysph: all $(VENV)/.stamp $(PYSPH_VENV)/.stamp
+	SPH_LIBRARY=$(CURDIR)/$(BUILD)/libsph.so $(VENV)/bin/python -u \
+	    tests/validation/pysph_dam_break.py \
+	    --pysph-python $(CURDIR)/$(PYSPH_VENV)/bin/python $(PYSPH_ARGS)
 
 # The C tests of a build in its own directory build/$(1), made with the
 # make variables $(2): same sources and tests, its own sph for test_cli.

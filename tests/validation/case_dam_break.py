@@ -26,10 +26,11 @@ GATE_SPEEDS = (1.5, 3.0)  # m/s: lift speeds of the gate (extra lines)
 
 
 def experiment():
-    """(T, Z) of Martin & Moyce (1952), Table 2 (shared/data)."""
-    d = np.genfromtxt(DATA / "martin_moyce_1952_front_n2eq2.csv",
-                      delimiter=",", comments="#", skip_header=1,
-                      usecols=(0, 1))
+    """(T, Z) of Martin & Moyce (1952), Table 2 (shared/data): the rows
+    after the '#' comments and the header line."""
+    with open(DATA / "martin_moyce_1952_front_n2eq2.csv") as f:
+        rows = [line.split(",") for line in f if not line.startswith("#")]
+    d = np.array([[float(r[0]), float(r[1])] for r in rows[1:]])
     return d[:, 0], d[:, 1]
 
 
@@ -104,6 +105,20 @@ def metrics(T, Z, Te, Ze):
     return speed, espeed, rms, best
 
 
+def plot_fronts(path, title: str, lines) -> None:
+    """The experiment's points and lines (T, Z, style, width, label) of
+    fronts for 0 <= T <= T_END, as a PNG at path."""
+    Te, Ze = experiment()
+    p = plt()
+    fig, ax = p.subplots(figsize=(6.4, 4.4))
+    ax.plot(Te, Ze, "ko", ms=5, label="Martin & Moyce (1952)")
+    for T, Z, style, width, label in lines:
+        ax.plot(T, Z, style, lw=width, label=label)
+    ax.set_xlim(0, T_END)
+    ax.set_ylim(1, 5)
+    finish(fig, ax, path, title, "T = t sqrt(2g/a)", "Z = x_front / a")
+
+
 def case(out, quick: bool, threads: int = 0) -> Section:
     resolutions = [20, 40] if quick else [40, 80, 160]
     Te, Ze = experiment()
@@ -137,19 +152,12 @@ def case(out, quick: bool, threads: int = 0) -> Section:
         s, _, r, _ = metrics(T, Z, Te, Ze)
         gates.append((speed_g, s, r, T, Z))
 
-    p = plt()
-    fig, ax = p.subplots(figsize=(6.4, 4.4))
-    ax.plot(Te, Ze, "ko", ms=5, label="Martin & Moyce (1952)")
-    for res in resolutions:
-        ax.plot(*runs[res], lw=1.4, label=f"libsph a/h = {res}")
-    for g in gates:
-        ax.plot(g[3], g[4], "--", lw=1.0,
-                label=f"a/h = 80, gate lifted at {g[0]:g} m/s")
-    ax.set_xlim(0, T_END)
-    ax.set_ylim(1, 5)
-    finish(fig, ax, out / "dam_break_front.png",
-           "Dam break, n^2 = 2: surge front", "T = t sqrt(2g/a)",
-           "Z = x_front / a")
+    plot_fronts(out / "dam_break_front.png",
+                "Dam break, n^2 = 2: surge front",
+                [(*runs[res], "-", 1.4, f"libsph a/h = {res}")
+                 for res in resolutions] +
+                [(g[3], g[4], "--", 1.0,
+                  f"a/h = 80, gate lifted at {g[0]:g} m/s") for g in gates])
 
     results = [
         Result("dam_break", f"front speed dZ/dT, a/h={fine} (exp {espeed:.3f})",

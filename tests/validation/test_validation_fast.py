@@ -10,6 +10,17 @@ import case_hydrostatic as hyd
 import case_poiseuille as flow
 
 
+def test_experiment_rows():
+    """Martin & Moyce's 25 points, first and last as in the data file,
+    T and Z increasing; the header line is not a point (it had been read
+    as a row of NaN)."""
+    Te, Ze = dam.experiment()
+    assert len(Te) == 25 and np.all(np.isfinite(Te)) and np.all(np.isfinite(Ze))
+    assert (Te[0], Ze[0], Te[-1], Ze[-1]) == (0.41, 1.11, 9.31, 14.0)
+    assert np.all(np.diff(Te) > 0) and np.all(np.diff(Ze) > 0)
+    assert int(np.sum(Te <= 3.35)) == 15
+
+
 def test_dam_break_coarse():
     """a/h = 20: the front keeps the experiment's speed within 10 % and its
     path within 15 % RMS; the fluid keeps 99 % of its area."""
