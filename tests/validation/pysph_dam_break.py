@@ -32,7 +32,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import io
 import os
 import pathlib
 import subprocess
@@ -47,6 +46,7 @@ HDX = 1.3               # h / dx (its example)
 GAMMA, ALPHA, RHO0, G = 7.0, 0.1, 1000.0, 9.81
 T_END, DT_SAMPLE = 3.5, 0.05    # as case_dam_break
 RESOLUTIONS = (20, 40, 80)
+T_OF = np.sqrt(A / (2 * G))     # t per unit of T = t sqrt(2g/a)
 
 
 def sound_speed() -> float:
@@ -77,8 +77,7 @@ def front_series(times, frames, res: int, neighbours: int):
     the front of case_dam_break.front_x, from the left wall's face."""
     import case_dam_break as d
     dx = A / res
-    t_of = np.sqrt(A / (2 * G))
-    T = np.asarray(times, dtype=float) / t_of
+    T = np.asarray(times, dtype=float) / T_OF
     Z = np.array([d.front_x(x - dx / 2, dx, neighbours) / A
                   for x in frames])
     return T, Z
@@ -98,7 +97,6 @@ def child(res: int, folder: str) -> int:
 
     dx = A / res
     h, c0 = HDX * dx, sound_speed()
-    t_of = np.sqrt(A / (2 * G))
 
     class DamBreak(Application):
         def create_scheme(self):
@@ -108,11 +106,11 @@ def child(res: int, folder: str) -> int:
                                update_h=True)
 
         def configure_scheme(self):
-            times = list(np.arange(DT_SAMPLE, T_END + 1e-9, DT_SAMPLE) * t_of)
+            times = list(np.arange(DT_SAMPLE, T_END + 1e-9, DT_SAMPLE) * T_OF)
             self.scheme.configure_solver(
                 kernel=WendlandQuintic(dim=2), integrator_cls=PECIntegrator,
                 adaptive_timestep=False, fixed_h=False, dt=0.125 * h / c0,
-                tf=T_END * t_of, output_at_times=times, pfreq=10 ** 9)
+                tf=T_END * T_OF, output_at_times=times, pfreq=10 ** 9)
 
         def create_particles(self):
             f, w = geometry(res)
@@ -186,18 +184,16 @@ def table(rows) -> str:
     return "\n".join(out) + "\n"
 
 
-def write_outputs(out: pathlib.Path, rows, series, espeed) -> None:
+def write_outputs(out: pathlib.Path, rows, series) -> None:
     """CSV, plot and markdown into out, each whole or not at all."""
     import case_dam_break as d
     from sph_bridge.options import replaced
-    buf = io.StringIO()
-    wr = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
-    wr.writeheader()
-    for r in rows:
-        wr.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v)
-                     for k, v in r.items()})
     with replaced(out / "pysph_dam_break.csv") as tmp, open(tmp, "w") as f:
-        f.write(buf.getvalue())
+        wr = csv.DictWriter(f, fieldnames=list(rows[0]), lineterminator="\n")
+        wr.writeheader()
+        for r in rows:
+            wr.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v)
+                         for k, v in r.items()})
     colour = {res: f"C{k}" for k, res in
               enumerate(sorted({res for _, res in series}))}
     d.plot_fronts(out / "pysph_dam_break.png",
@@ -210,7 +206,7 @@ def write_outputs(out: pathlib.Path, rows, series, espeed) -> None:
             f"(tests/validation/pysph_dam_break.py; its docstring gives "
             f"PySPH's scheme). Front and figures as case 1 of "
             f"`make validate`; the experiment's speed over 1.4 <= T <= 3.3 "
-            f"is {espeed:.3f}, the criteria speed within 5 % and RMS "
+            f"is {rows[0]['experiment_speed']:.3f}, the criteria speed within 5 % and RMS "
             f"<= 0.10.\n\n" + table(rows) +
             "\n![fronts](pysph_dam_break.png)\n")
     with replaced(out / "pysph_dam_break.md") as tmp, open(tmp, "w") as f:
@@ -240,8 +236,6 @@ def main(argv=None) -> int:
         ap.error(f"--res: {a.res!r} is not a list of a/h of at least 4")
     if not a.pysph_python:
         ap.error("--pysph-python is required (make validate-pysph sets it)")
-    here = pathlib.Path(__file__).resolve().parent
-    sys.path.insert(0, str(here))
     import case_dam_break as d
     import common
     out = pathlib.Path(a.out) if a.out else (common.ROOT / "out" /
@@ -258,7 +252,7 @@ def main(argv=None) -> int:
                 rows.append(rows_of(code, r, T, Z, Zs, Te, Ze))
                 series[(code, r)] = (T, Z)
                 print(table([rows[-1]]).splitlines()[-1], flush=True)
-        write_outputs(out, rows, series, rows[0]["experiment_speed"])
+        write_outputs(out, rows, series)
     except subprocess.CalledProcessError as e:
         print(f"pysph_dam_break: PySPH failed (exit {e.returncode})",
               file=sys.stderr)

@@ -86,8 +86,7 @@ def test_outputs(tmp_path):
     assert rows[1]["rms"] == pytest.approx(0.1, abs=1e-9)
     assert rows[1]["rms_strict"] == pytest.approx(0, abs=1e-12)
     p.write_outputs(tmp_path, rows, {("libsph", 20): (T, Z),
-                                     ("PySPH", 20): (T, 1.1 * Z)},
-                    rows[0]["experiment_speed"])
+                                     ("PySPH", 20): (T, 1.1 * Z)})
     lines = (tmp_path / "pysph_dam_break.csv").read_text().splitlines()
     assert lines[0].split(",")[:5] == ["code", "a_over_h", "front_speed",
                                        "experiment_speed", "rms"]
