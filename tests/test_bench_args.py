@@ -1,7 +1,8 @@
 """The bench program's command line (csrc/bench/bench.c): a value it
 cannot use is refused with a line naming the option and exit 2, before
 it runs a case or writes its CSV (an unknown case had run nothing and
-printed an empty table; --threads 0 or x had run the default)."""
+printed an empty table; --threads 0 or x had run the default). A failed
+write or a Ctrl-C leaves no CSV cut short and no .tmp."""
 
 import os
 import pathlib
@@ -65,3 +66,38 @@ def test_csv_cut_short_is_not_left(tmp_path):
     assert r.stdout.splitlines()[2].startswith("2d-1e4    1")
     assert r.stderr == f"bench: {csv}: File too large\n"
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("case, table, kept", [
+    ("2d-1e6", "case ", []),                  # the phase table
+    ("dam-wcsph", "time to solution", ["bench.csv"])])   # the solver table
+def test_interrupt_leaves_no_partial_csv(tmp_path, case, table, kept):
+    """SIGINT while a table runs stops the bench within a step: exit 130,
+    a line saying so, that table's CSV not written and its .tmp removed;
+    a table finished before stays (the bench had been killed by the
+    signal, leaving PATH.tmp; a 2d-1e6 step takes ~0.3 s here, a
+    dam-wcsph run ~10 s)."""
+    import signal
+    import time
+    csv, solver = tmp_path / "bench.csv", tmp_path / "solvers.csv"
+    p = subprocess.Popen([str(BENCH), "--cases", case, "--threads", "1",
+                          "--repeat", "3", "--csv", str(csv),
+                          "--solver-csv", str(solver)],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True)
+    try:
+        lines = []
+        while not any(ln.startswith(table) for ln in lines):
+            ln = p.stdout.readline()
+            assert ln, "bench ended before its table started"
+            lines.append(ln)
+        time.sleep(0.5)                 # inside the first case's steps
+        started = time.monotonic()
+        p.send_signal(signal.SIGINT)
+        out, err = p.communicate(timeout=60)
+    finally:
+        p.kill()
+    assert p.returncode == 130
+    assert time.monotonic() - started < 30
+    assert "bench: interrupted; no CSV written" in err
+    assert sorted(f.name for f in tmp_path.iterdir()) == kept

@@ -11,6 +11,8 @@
 ** Each CSV is written to PATH.tmp and renamed when its table is done
 ** (atomic_file.c, as the sph command's files), so a run that fails or is
 ** stopped leaves no truncated table; the printed rows keep the figures.
+** Ctrl-C (SIGINT, or SIGTERM) stops it at the next step: the temporary
+** files are removed, a line says so, exit 130, as the sph command's.
 **
 ** The machine this runs on may be shared and noisy: each case runs R
 ** batches of its timed steps and reports the median batch. Memory is the
@@ -36,6 +38,7 @@
 
 #include <errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -59,6 +62,18 @@ static const bench_case CASES[] = {
     {"3d-1e5", 3, 37, 5, 10},    {"3d-1e6", 3, 79, 2, 2},
 };
 #define CASE_COUNT ((int)(sizeof CASES / sizeof CASES[0]))
+
+enum { EXIT_INTERRUPTED = 130 };
+
+/* Set by SIGINT/SIGTERM; the only process-wide state, as signals demand.
+** Every step loop reads it, so a stop waits one step at most. */
+static volatile sig_atomic_t g_stop = 0;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    g_stop = 1;
+}
 
 /* Counting allocator: the peak of bytes held is the world's memory. */
 typedef struct counter {
@@ -206,7 +221,7 @@ static int run_case(const bench_case *c, int threads, double scale,
         sph_world_destroy(w);
         return 0;
     }
-    for (i = 0; i < c->warmup; i++)
+    for (i = 0; i < c->warmup && !g_stop; i++)
         if (sph_world_step(w) != SPH_OK)
             break;
     r->particles = sph_world_count(w, SPH_FLUID);
@@ -215,13 +230,18 @@ static int run_case(const bench_case *c, int threads, double scale,
         double start;
         sph_world_timings(w, &t0, sizeof t0);
         start = wall_s();
-        for (i = 0; i < steps; i++)
+        for (i = 0; i < steps; i++) {
+            if (g_stop) {
+                sph_world_destroy(w);
+                return 0;
+            }
             if ((rc = sph_world_step(w)) != SPH_OK) {
                 fprintf(stderr, "bench: %s: %s\n", c->name,
                         sph_world_errmsg(w));
                 sph_world_destroy(w);
                 return 0;
             }
+        }
         wall[b] = wall_s() - start;
         sph_world_timings(w, &t1, sizeof t1);
         phase[0][b] = t1.neighbor_s - t0.neighbor_s;
@@ -291,6 +311,10 @@ static int run_solver_case(const solver_case *c, int threads, int repeat,
         start = wall_s();
         while (sph_world_time(w) < SOLVER_END_TIME) {
             sph_stats st;
+            if (g_stop) {
+                sph_world_destroy(w);
+                return 0;
+            }
             if (sph_world_step(w) != SPH_OK) {
                 fprintf(stderr, "bench: %s: %s\n", c->name,
                         sph_world_errmsg(w));
@@ -341,6 +365,7 @@ static int phase_table(const char *cases, atomic_file *csv,
     printf("%-7s %3s %9s %5s %12s %9s %9s %9s %9s %7s\n", "case", "thr",
            "particles", "steps", "p-steps/s", "nbr ns", "dens ns", "force ns",
            "integ ns", "B/part");
+    fflush(stdout);
     for (k = 0; k < CASE_COUNT; k++) {
         if (!listed(cases, CASES[k].name))
             continue;
@@ -386,6 +411,7 @@ static int solver_table(const char *cases, atomic_file *csv,
     printf("%-16s %3s %9s %6s %8s %10s %8s %9s %7s\n", "case", "thr",
            "particles", "steps", "wall s", "sim s/s", "iter/st", "max err",
            "B/part");
+    fflush(stdout);
     for (k = 0; k < SOLVER_CASE_COUNT; k++) {
         if (!solver_listed(cases, k))
             continue;
@@ -527,6 +553,8 @@ int main(int argc, char **argv)
     }
     for (k = 0; k < SOLVER_CASE_COUNT && !solver; k++)
         solver = solver_listed(cases, k);
+    signal(SIGINT, on_signal);
+    signal(SIGTERM, on_signal);
     if (solver && !atomic_open(&solver_file, solver_csv)) {
         perror(solver_csv);
         return 1;
@@ -539,10 +567,13 @@ int main(int argc, char **argv)
     }
     ok = phase_table(cases, &csv, threads, nthreads, scale, repeat, cores);
     if (solver && ok)
-        return solver_table(cases, &solver_file, threads, nthreads, repeat)
-                   ? 0
-                   : 1;
-    if (solver)
+        ok = solver_table(cases, &solver_file, threads, nthreads, repeat);
+    else if (solver)
         atomic_abort(&solver_file);
+    if (g_stop && !ok) {
+        fprintf(stderr, "bench: interrupted; no CSV written for the table "
+                        "it was running (its rows so far are printed)\n");
+        return EXIT_INTERRUPTED;
+    }
     return ok ? 0 : 1;
 }
