@@ -10,9 +10,11 @@ Front: the largest x among fluid particles with at least 3 others within
 
 from __future__ import annotations
 
+import csv
+
 import numpy as np
 
-from common import (DATA, G, SCENES, Result, Section, World, finish,
+from common import (DATA, G, ROOT, SCENES, Result, Section, World, finish,
                     linear_fit, plt)
 
 A = 0.05715               # column width [m]
@@ -23,6 +25,8 @@ NEIGHBOURS_STRICT = 10    # a stricter front, to show the definition's weight
 WATER_WALL = "nu_b = 1e-6, water"
 CORRECTED = "gradient corrected"  # the a/h = 80 run of case 3's correction
 GATE_SPEEDS = (1.5, 3.0)  # m/s: lift speeds of the gate (extra lines)
+# the last `make validate-pysph` run, committed (pysph_dam_break.py)
+PYSPH_RECORD = ROOT / "tests" / "validation" / "results" / "pysph_dam_break.csv"
 
 
 def experiment():
@@ -103,6 +107,52 @@ def metrics(T, Z, Te, Ze):
         if r < best[1]:
             best = (float(s), r)
     return speed, espeed, rms, best
+
+
+def pysph_record(path=PYSPH_RECORD) -> dict:
+    """{(code, a/h): (front speed, RMS)} of the committed PySPH
+    comparison, or {} without its file."""
+    try:
+        with open(path) as f:
+            rows = list(csv.DictReader(f))
+    except FileNotFoundError:
+        return {}
+    return {(r["code"], int(r["a_over_h"])): (float(r["front_speed"]),
+                                              float(r["rms"])) for r in rows}
+
+
+def pysph_text(record: dict, res: int, rms: float) -> str:
+    """The report's paragraph on the PySPH comparison in record, and
+    whether its libsph figure at res is this run's RMS (else the solver
+    has changed since and the comparison is stale)."""
+    pairs = sorted(k[1] for k in record if k[0] == "PySPH"
+                   and ("libsph", k[1]) in record)
+    if not pairs:
+        return ""
+    fig = {c: ", ".join(f"{record[(c, r)][1]:.3f}" for r in pairs)
+           for c in ("PySPH", "libsph")}
+    speeds = ", ".join(f"{record[('PySPH', r)][0]:.3f}" for r in pairs)
+    if ("libsph", res) not in record:
+        check = ""
+    elif abs(record[("libsph", res)][1] - rms) <= 1e-5:
+        check = (f" Its libsph RMS at a/h = {res} is this run's "
+                 f"({rms:.4f}), so it compares the present code.")
+    else:
+        check = (f" Its libsph RMS at a/h = {res}, "
+                 f"{record[('libsph', res)][1]:.4f}, is not this run's "
+                 f"{rms:.4f}: the solver has changed since, and "
+                 f"`make validate-pysph` wants rerunning.")
+    return f"""
+An independent code on the same case: `make validate-pysph` (run apart,
+about 47 minutes here; its last run is committed in
+`tests/validation/results/pysph_dam_break.md`) runs this geometry in
+PySPH 1.0b2's classical weakly compressible scheme, which differs from
+this scene in every modelling choice (continuity density, Tait gamma = 7,
+Monaghan's artificial viscosity with XSPH, the Wendland quintic kernel,
+4 wall layers), and measures its front with this case's code. At a/h =
+{", ".join(map(str, pairs))} PySPH's RMS error was {fig["PySPH"]}
+(front speed {speeds}), libsph's {fig["libsph"]}: the lead over the
+experiment is the method's, not a choice of libsph's.{check}"""
 
 
 def plot_fronts(path, title: str, lines) -> None:
@@ -253,6 +303,12 @@ T < 1 more than the instant release's, and the fitted speed falls to
 released at once, a/h = 80). Martin & Moyce's release mechanism and its
 speed are not documented in the sources used here, so none of these
 runs is taken as the experiment."""
+    record = pysph_record()
+    if ("PySPH", fine) in record:
+        results.append(Result(
+            "dam_break", f"PySPH, a/h={fine} (record): speed, RMS (extra)",
+            record[("PySPH", fine)][0],
+            f"RMS {record[('PySPH', fine)][1]:.3f}", None))
     kept = (": at every resolution within 1 % of the initial area, so no "
             "lost volume moves the front"
             if min(flowing.values()) >= 0.99 else "")
@@ -283,6 +339,7 @@ alpha = 8 nu / (h c) ~ 0.07 at a/h = 40) before any comparison. The table
 shows how a more or less viscous fluid, or wall friction, would move the
 figures, so the reader can see that passing the RMS criterion would be a
 matter of tuning the viscosity, which this validation does not do.{choices}
+{pysph_text(record, fine, rms)}
 {sens_table}"""
     return Section("1. Dam break (Martin & Moyce 1952)", results, text,
                    ["dam_break_front.png", "dam_break_final.png"])

@@ -111,3 +111,29 @@ def test_reuse(tmp_path):
     assert np.all(Zs < Z)         # the stricter front lies behind it
     with pytest.raises(subprocess.CalledProcessError):
         p.run_pysph("/bin/false", res, tmp_path, reuse=False)
+
+
+def test_report_reads_the_record(tmp_path):
+    """Case 1's report reads the comparison's CSV as write_outputs wrote
+    it (speed, RMS by code and a/h), says whether its libsph figure is the
+    present run's, and says nothing without the file."""
+    import case_dam_break as d
+    Te, Ze = d.experiment()
+    T = np.union1d(np.linspace(0, 3.5, 71), Te[Te < 3.5])
+    Z = np.interp(T, Te, Ze)
+    rows = [p.rows_of("libsph", 40, T, Z, Z, Te, Ze),
+            p.rows_of("PySPH", 40, T, 1.1 * Z, Z, Te, Ze)]
+    p.write_outputs(tmp_path, rows, {("libsph", 40): (T, Z),
+                                     ("PySPH", 40): (T, 1.1 * Z)})
+    rec = d.pysph_record(tmp_path / "pysph_dam_break.csv")
+    assert sorted(rec) == [("PySPH", 40), ("libsph", 40)]
+    assert rec[("PySPH", 40)][1] == pytest.approx(0.1, abs=1e-6)
+    assert rec[("libsph", 40)][1] == pytest.approx(0, abs=1e-6)
+    now = d.pysph_text(rec, 40, 0.0)
+    assert "PySPH's RMS error was 0.100" in now and "libsph's 0.000" in now
+    assert "is this run's (0.0000)" in now
+    stale = d.pysph_text(rec, 40, 0.05)
+    assert "0.0000, is not this run's 0.0500" in stale
+    assert "rerunning" in stale
+    assert d.pysph_record(tmp_path / "missing.csv") == {}
+    assert d.pysph_text({}, 40, 0.0) == ""
