@@ -150,10 +150,12 @@ test-ros: all $(ROS_VENV)/.stamp
 	SPH_LIBRARY=$(CURDIR)/$(BUILD)/libsph.so $(ROS_VENV)/bin/python -m pytest \
 	    -q bridge/tests/test_node.py
 
-# Validation against experiment and theory (QUICK=1: the CI form).
+# Validation against experiment and theory (QUICK=1: the CI form;
+# EXTRAS=1: also the runs that give only extra lines).
 validate: all $(VENV)/.stamp
 	SPH_LIBRARY=$(CURDIR)/$(BUILD)/libsph.so $(VENV)/bin/python -u \
-	    tests/validation/validate.py $(if $(QUICK),--quick) $(VALIDATE_ARGS)
+	    tests/validation/validate.py $(if $(QUICK),--quick) \
+	    $(if $(EXTRAS),--extras) $(VALIDATE_ARGS)
 
 # The ROS bridge's figures: cloud build, serialisation (rosbags, Cyclone
 # DDS, ROS 2's rclpy), record rate; in the ROS environment, for rclpy.

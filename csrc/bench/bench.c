@@ -66,7 +66,8 @@ static const bench_case CASES[] = {
 enum { EXIT_INTERRUPTED = 130 };
 
 /* Set by SIGINT/SIGTERM; the only process-wide state, as signals demand.
-** Every step loop reads it, so a stop waits one step at most. */
+** Every step loop reads it, so a stop waits one step at most (or for the
+** world being built, then its first step). */
 static volatile sig_atomic_t g_stop = 0;
 
 static void on_signal(int sig)

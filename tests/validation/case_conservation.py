@@ -97,7 +97,7 @@ def run(scene, overrides, threads, every=20):
     return r
 
 
-def case(out, quick: bool, threads: int = 0) -> Section:
+def case(out, quick: bool, threads: int = 0, extras: bool = False) -> Section:
     slosh = VSCENES / "slosh_2d.ini"
     end = ["simulation.end_time=1.0"] if quick else []
     cons = run(slosh, end, threads)

@@ -169,7 +169,7 @@ def plot_fronts(path, title: str, lines) -> None:
     finish(fig, ax, path, title, "T = t sqrt(2g/a)", "Z = x_front / a")
 
 
-def case(out, quick: bool, threads: int = 0) -> Section:
+def case(out, quick: bool, threads: int = 0, extras: bool = False) -> Section:
     resolutions = [20, 40] if quick else [40, 80, 160]
     Te, Ze = experiment()
     runs, strict, flowing = {}, {}, {}
@@ -192,7 +192,7 @@ def case(out, quick: bool, threads: int = 0) -> Section:
     # a gate lifted from the column (scenes/dam_break_gate_2d.ini), 3
     # spacings thick, risen 0.1 m at GATE_SPEEDS
     gates = []
-    for speed_g in ([] if quick else GATE_SPEEDS):
+    for speed_g in (GATE_SPEEDS if extras else []):
         dx = A / 80
         T, Z, w = run(80, threads, [f"obstacle.max={A + 3 * dx!r} 0.12573",
                                     f"obstacle.velocity=0 {speed_g}",
@@ -257,7 +257,7 @@ def case(out, quick: bool, threads: int = 0) -> Section:
     sens, water, corrected = [], None, None
     free = metrics(*runs[80], Te, Ze)[::2] if 80 in runs else None
     choice_rms = [free[1]] if free else []
-    for label, extra in ([] if quick else physical + modelling):
+    for label, extra in (physical + modelling if extras else []):
         T, Z, w = run(80, threads, extra)
         w.close()
         s, _, r, _ = metrics(T, Z, Te, Ze)
@@ -303,6 +303,9 @@ T < 1 more than the instant release's, and the fitted speed falls to
 released at once, a/h = 80). Martin & Moyce's release mechanism and its
 speed are not documented in the sources used here, so none of these
 runs is taken as the experiment."""
+    table = ("The table shows" if sens else "The sensitivity runs at "
+             "a/h = 80 (`make validate EXTRAS=1`, in "
+             "`tests/validation/results/report.md`) show")
     record = pysph_record()
     if ("PySPH", fine) in record:
         results.append(Result(
@@ -335,8 +338,8 @@ between (0.8 < T < 2), the phase in which Martin & Moyce's gate is said to
 have been still opening (the best-fit shift above absorbs it).{gate_text}
 The scene's viscosity
 nu = 3e-4 m^2/s was chosen as an artificial viscosity (Monaghan
-alpha = 8 nu / (h c) ~ 0.07 at a/h = 40) before any comparison. The table
-shows how a more or less viscous fluid, or wall friction, would move the
+alpha = 8 nu / (h c) ~ 0.07 at a/h = 40) before any comparison. {table}
+how a more or less viscous fluid, or wall friction, would move the
 figures, so the reader can see that passing the RMS criterion would be a
 matter of tuning the viscosity, which this validation does not do.{choices}
 {pysph_text(record, fine, rms)}

@@ -86,11 +86,11 @@ def plate_3d(threads: int) -> dict:
                 across=(t[1] / f[0]) / (CHANNEL / 2), n=n)
 
 
-def case(out, quick: bool, threads: int = 0) -> Section:
+def case(out, quick: bool, threads: int = 0, extras: bool = False) -> Section:
     spacings = SPACINGS_QUICK if quick else SPACINGS
     box = {dx: buoyancy(dx, threads) for dx in spacings}
     dam = {dx: plate(dx, threads) for dx in spacings}
-    dam3 = None if quick else plate_3d(threads)
+    dam3 = plate_3d(threads) if extras else None
     fine = spacings[-1]
     box11 = buoyancy(fine, threads, ["simulation.smoothing_ratio=1.1"])
     dam11 = plate(fine, threads, ["simulation.smoothing_ratio=1.1"])

@@ -304,7 +304,7 @@ def corrected_text(corr, m, m1, col3) -> str:
     base3 = col3[("mirrored", SPACINGS_3D[0])]
     return f"""
 With the pressure gradient corrected (`fluid.gradient_correction =
-true`, case 3; full run only) the slope is {c1['slope']:.4f} rho0 g at
+true`, case 3; `EXTRAS=1` only) the slope is {c1['slope']:.4f} rho0 g at
 h = dx (inner particles {c1['slope_inner']:.4f}, against
 {m1['slope']:.4f} and {m1['slope_inner']:.4f} without), and
 {c11['slope']:.4f} at h = 1.1 dx (inner {c11['slope_inner']:.4f}, against
@@ -341,7 +341,7 @@ def extrapolated_text(ext, m, md, col3) -> str:
     base3 = col3[("mirrored", SPACINGS_3D[0])]
     return f"""
 The extrapolated wall (`fluid.boundary_pressure = extrapolated`, Adami,
-Hu & Adams 2012; full run only) gives each boundary particle the
+Hu & Adams 2012; `EXTRAS=1` only) gives each boundary particle the
 Shepard mean of the fluid's pressure around it plus the hydrostatic
 difference to it, p_b = sum_f (p_f + rho_f (g - a_b) . x_bf) W_bf /
 sum_f W_bf, with the pair term p_i/rho_i^2 + p_b/rho_b^2 of the dynamic
@@ -363,7 +363,7 @@ wall's {md['slope']:.4f} (not checked).
 """
 
 
-def case(out, quick: bool, threads: int = 0) -> Section:
+def case(out, quick: bool, threads: int = 0, extras: bool = False) -> Section:
     t_end = 2.0 if quick else 4.0
     w = settle(1.1, t_end, threads)
     m = measure(w)
@@ -383,18 +383,18 @@ def case(out, quick: bool, threads: int = 0) -> Section:
     w.close()
     col3 = {} if quick else {(wall, dx): column_3d(wall, dx, threads)
                              for dx in SPACINGS_3D for wall in WALLS_3D[dx]}
-    # the corrected pressure gradient (case 3), full run only
+    # the corrected pressure gradient (case 3), extras only
     corr = None
-    if not quick:
+    if extras:
         corr = []
         for ratio in (1.0, 1.1):
             w = settle(ratio, t_end, threads, CORRECTED)
             corr.append(measure(w))
             w.close()
         corr.append(column_3d("mirrored", SPACINGS_3D[0], threads, CORRECTED))
-    # the extrapolated walls (Adami et al. 2012), full run only
+    # the extrapolated walls (Adami et al. 2012), extras only
     ext = None
-    if not quick:
+    if extras:
         ext = []
         for ratio in (1.1, 1.0):
             w = settle(ratio, t_end, threads, EXTRAPOLATED)

@@ -131,13 +131,13 @@ def lattice_shear_factor(h: float = 1.0) -> float:
 
 
 def gravity_text(heavy) -> str:
-    """Case 3's paragraph on Couette flow under gravity (full run)."""
+    """Case 3's paragraph on Couette flow under gravity (extras)."""
     if not heavy:
         return ""
     (g1, g2), (z1, z2), (c1, c2), (e1, e2) = heavy
     t1, t2 = GRAVITY_TIMES
     return f"""
-Couette flow under gravity (`couette_gravity_2d.ini`, full run only): a
+Couette flow under gravity (`couette_gravity_2d.ini`, `EXTRAS=1` only): a
 channel 0.1 m deep at 40 particles across, nu = 1e-2 m^2/s, k = 2.5e5
 Pa, filled to the lid, settles for {GRAVITY_START:g} s, then the lid slides at
 0.01 m/s. Gravity does not enter the exact solution (it is balanced by
@@ -185,7 +185,7 @@ figures shown; slow viscous flows under gravity need the correction.
 """
 
 
-def case(out, quick: bool, threads: int = 0) -> Section:
+def case(out, quick: bool, threads: int = 0, extras: bool = False) -> Section:
     raw = run(False, threads)
     cor = run(True, threads)
     nu_raw, slip_raw = fit_viscosity(*raw[-1][1:])
@@ -195,7 +195,7 @@ def case(out, quick: bool, threads: int = 0) -> Section:
     predicted = lattice_shear_factor()
     lid = profiles_of(VSCENES / "couette_2d.ini", threads=threads)
     lid_err = couette_errors(lid)
-    heavy = None if quick else (gravity_couette(True, threads),
+    heavy = None if not extras else (gravity_couette(True, threads),
                                 gravity_couette(False, threads),
                                 gravity_couette(True, threads, CORRECTED),
                                 gravity_couette(True, threads, EXTRAPOLATED))

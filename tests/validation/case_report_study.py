@@ -71,7 +71,7 @@ def study(out, files, key, values, column, name, title, threads):
     return runs
 
 
-def case(out, quick: bool, threads: int = 0) -> Section:
+def case(out, quick: bool, threads: int = 0, extras: bool = False) -> Section:
     files = []
     # Fig. 5.1: stiffness at fixed viscosity and dt
     r51 = study(out, files, "fluid.stiffness", KS, "avg_density_error",

@@ -42,7 +42,7 @@ SAMPLE = 0.02       # s between samples
 # paddle (the far wall's reflection reaches them after 4.4 s)
 FULL = {"length": 4.0, "reach": 1.25, "window": (2.5, 5.5), "end": 8.0}
 QUICK = {"length": 2.5, "reach": 0.75, "window": (1.5, 4.5), "end": 6.5}
-SHORT_PERIOD, SHORT_AMPLITUDE = 0.7, 0.01   # s, m: the full run's extra
+SHORT_PERIOD, SHORT_AMPLITUDE = 0.7, 0.01   # s, m: an extra run's
 
 
 def linear_theory(h=DEPTH, period=PERIOD):
@@ -113,7 +113,7 @@ def measure(ts, gauges, eta, window, amplitude=AMPLITUDE, period=PERIOD):
             "window": (t1, t2)}
 
 
-def case(out, quick: bool, threads: int = 0) -> Section:
+def case(out, quick: bool, threads: int = 0, extras: bool = False) -> Section:
     k, hs, cg = linear_theory()
     flume = QUICK if quick else FULL
     spacings = [0.01] if quick else [0.02, 0.01]
@@ -132,14 +132,14 @@ def case(out, quick: bool, threads: int = 0) -> Section:
     # shorter waves (kh = 2.1), half the stroke, in the quick flume, whose
     # far wall's reflection reaches its gauges after 7.5 s at their speed
     short = None
-    if not quick:
+    if extras:
         fl = dict(QUICK, window=(2.5, 5.5), end=7.5)
         short = measure(*run(judged, fl, threads, SHORT_AMPLITUDE,
                              SHORT_PERIOD), fl["window"], SHORT_AMPLITUDE,
                         SHORT_PERIOD)
 
     # the same flume with the pressure gradient corrected (case 3)
-    corrected = None if quick else measure(
+    corrected = None if not extras else measure(
         *run(judged, flume, threads,
              extra=["fluid.gradient_correction=true"]), flume["window"])
 

@@ -169,3 +169,29 @@ def test_unwritable_out_refused(tmp_path, capsys):
     err = capsys.readouterr()
     assert err.err == f"validate: {out}: Not a directory\n"
     assert "report_ch5" not in err.out
+
+
+def test_quick_with_extras_refused(tmp_path, capsys):
+    """--extras runs at full resolution, so with --quick it is refused,
+    exit 2, before anything runs or is written."""
+    import pytest
+    import validate
+    with pytest.raises(SystemExit) as e:
+        validate.main(["--quick", "--extras", "--out", str(tmp_path / "v")])
+    assert e.value.code == 2
+    assert "--extras: the extra runs are at full resolution" in \
+        capsys.readouterr().err
+    assert not (tmp_path / "v").exists()
+
+
+def test_report_names_its_run(tmp_path, capsys):
+    """The report's first lines say which run it is and, without
+    --extras, how to add the extra runs (a quick conservation case)."""
+    import validate
+    out = tmp_path / "v"
+    assert validate.main(["--quick", "--cases", "conservation",
+                          "--out", str(out)]) == 0
+    head = (out / "report.md").read_text().splitlines()[2]
+    assert ", quick run, " in head and "`make validate QUICK=1`" in head
+    assert "`make validate EXTRAS=1` adds them" in head
+    assert "conservation" in capsys.readouterr().out
