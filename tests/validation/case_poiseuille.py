@@ -195,10 +195,10 @@ def case(out, quick: bool, threads: int = 0, extras: bool = False) -> Section:
     predicted = lattice_shear_factor()
     lid = profiles_of(VSCENES / "couette_2d.ini", threads=threads)
     lid_err = couette_errors(lid)
-    heavy = None if not extras else (gravity_couette(True, threads),
-                                gravity_couette(False, threads),
-                                gravity_couette(True, threads, CORRECTED),
-                                gravity_couette(True, threads, EXTRAPOLATED))
+    heavy = (gravity_couette(True, threads),
+             gravity_couette(False, threads),
+             gravity_couette(True, threads, CORRECTED),
+             gravity_couette(True, threads, EXTRAPOLATED)) if extras else None
 
     p = plt()
     fig, axs = p.subplots(1, 2, figsize=(9, 4), sharey=True)

@@ -139,9 +139,10 @@ def case(out, quick: bool, threads: int = 0, extras: bool = False) -> Section:
                         SHORT_PERIOD)
 
     # the same flume with the pressure gradient corrected (case 3)
-    corrected = None if not extras else measure(
+    corrected = measure(
         *run(judged, flume, threads,
-             extra=["fluid.gradient_correction=true"]), flume["window"])
+             extra=["fluid.gradient_correction=true"]),
+        flume["window"]) if extras else None
 
     p = plt()
     ts, gauges, eta = runs[judged]
