@@ -268,6 +268,105 @@ static void key_list(const char *section, char *buf, size_t size)
     }
 }
 
+/* ---- hints for misspelt names ------------------------------------------ */
+
+#define HINT_LEN 32 /* longer names get no hint */
+
+/* The optimal string alignment distance of a and b: the fewest
+** insertions, deletions, substitutions and swaps of two neighbouring
+** characters that turn one into the other (Damerau 1964); HINT_LEN + 1
+** when either is longer than HINT_LEN. */
+static int32_t name_distance(const char *a, const char *b)
+{
+    int32_t d[HINT_LEN + 1][HINT_LEN + 1];
+    int32_t i, j, n = (int32_t)strlen(a), m = (int32_t)strlen(b);
+    if (n > HINT_LEN || m > HINT_LEN)
+        return HINT_LEN + 1;
+    for (i = 0; i <= n; i++)
+        d[i][0] = i;
+    for (j = 0; j <= m; j++)
+        d[0][j] = j;
+    for (i = 1; i <= n; i++)
+        for (j = 1; j <= m; j++) {
+            int32_t best = d[i - 1][j - 1] + (a[i - 1] != b[j - 1]);
+            if (d[i - 1][j] + 1 < best)
+                best = d[i - 1][j] + 1;
+            if (d[i][j - 1] + 1 < best)
+                best = d[i][j - 1] + 1;
+            if (i > 1 && j > 1 && a[i - 1] == b[j - 2] &&
+                a[i - 2] == b[j - 1] && d[i - 2][j - 2] + 1 < best)
+                best = d[i - 2][j - 2] + 1;
+            d[i][j] = best;
+        }
+    return d[n][m];
+}
+
+/* Whether a name at distance dist from what was written (of length len)
+** is close enough to suggest: at most 2 edits, and fewer than half the
+** written name's characters, so "min" does not suggest "max". */
+static int near_name(int32_t dist, size_t len)
+{
+    return dist <= 2 && (size_t)(2 * dist) < len;
+}
+
+/* The hint for key, unknown in [section], into buf ("" when none):
+** "; 'viscosity' is a key of [fluid]" (every section that has it), else
+** "; did you mean 'spacing'?" for the nearest key of the section, or for
+** the one key of the section that key begins ("frame": frame_interval). */
+static void key_hint(const char *section, const char *key, char *buf,
+                     size_t size)
+{
+    int32_t i, best = -1, best_dist = HINT_LEN + 1, prefix = -1, prefixes = 0;
+    size_t used = 0, len = strlen(key);
+    buf[0] = '\0';
+    for (i = 0; i < KEY_COUNT; i++) /* a key is once in a section */
+        if (strcmp(KEYS[i].key, key) == 0) {
+            if (used)
+                used += (size_t)snprintf(buf + used,
+                                         used < size ? size - used : 0,
+                                         ", [%s]", KEYS[i].section);
+            else
+                used = (size_t)snprintf(buf, size, "; '%s' is a key of [%s]",
+                                        key, KEYS[i].section);
+        }
+    if (used)
+        return;
+    for (i = 0; i < KEY_COUNT; i++) {
+        int32_t dist;
+        if (strcmp(KEYS[i].section, section) != 0)
+            continue;
+        if (len >= 3 && strncmp(KEYS[i].key, key, len) == 0) {
+            prefix = i;
+            prefixes++;
+        }
+        dist = name_distance(key, KEYS[i].key);
+        if (near_name(dist, len) && dist < best_dist) {
+            best = i;
+            best_dist = dist;
+        }
+    }
+    if (best < 0 && prefixes == 1)
+        best = prefix;
+    if (best >= 0)
+        snprintf(buf, size, "; did you mean '%s'?", KEYS[best].key);
+}
+
+/* The hint for an unknown section name, into buf ("" when none). */
+static void section_hint(const char *name, char *buf, size_t size)
+{
+    int32_t i, best = -1, best_dist = HINT_LEN + 1;
+    buf[0] = '\0';
+    for (i = 0; i < SECTION_COUNT; i++) {
+        int32_t dist = name_distance(name, SECTIONS[i].name);
+        if (near_name(dist, strlen(name)) && dist < best_dist) {
+            best = i;
+            best_dist = dist;
+        }
+    }
+    if (best >= 0)
+        snprintf(buf, size, "; did you mean [%s]?", SECTIONS[best].name);
+}
+
 /* ---- values ----------------------------------------------------------- */
 
 typedef struct parse_ctx {
@@ -494,10 +593,18 @@ static int32_t find_instance(const sph_ini *ini, const char *name)
 static void section_where(const sph_ini *ini, int32_t s, char *buf,
                           size_t size)
 {
-    if (s >= 0 && ini->sections[s].line > 0)
+    int32_t i;
+    if (s >= 0 && ini->sections[s].line > 0) {
         snprintf(buf, size, "%s:%d", ini->file, ini->sections[s].line);
-    else
-        snprintf(buf, size, "%s", ini->file);
+        return;
+    }
+    /* a section an override made: the first override into it */
+    for (i = 0; s >= 0 && i < ini->entry_count; i++)
+        if (ini->entries[i].section == s && ini->entries[i].override > 0) {
+            sph__ini_where(ini, &ini->entries[i], buf, size);
+            return;
+        }
+    snprintf(buf, size, "%s", ini->file);
 }
 
 /* fluid_block.hydrostatic = true (at where): the state equation's
@@ -627,16 +734,19 @@ static int32_t check_names(const sph_ini *ini, sph_error *err)
 {
     int32_t i;
     char known[256];
+    char hint[96];
     for (i = 0; i < ini->section_count; i++) {
         const sph_ini_section *s = &ini->sections[i];
         const section_spec *spec = find_section(s->name);
         char where[SPH_WHERE_SIZE];
         section_where(ini, i, where, sizeof where);
-        if (!spec)
+        if (!spec) {
+            section_hint(s->name, hint, sizeof hint);
             return sph__fail(err, SPH_ERROR_UNKNOWN_KEY,
-                             "%s: unknown section [%s] (known: simulation, "
+                             "%s: unknown section [%s]%s (known: simulation, "
                              "fluid, container, output, fluid_block, "
-                             "particle, obstacle)", where, s->name);
+                             "particle, obstacle)", where, s->name, hint);
+        }
         if (!spec->repeatable && s->instance > 0)
             return sph__fail(err, SPH_ERROR_DUPLICATE,
                              "%s: section [%s] given twice (only "
@@ -650,9 +760,10 @@ static int32_t check_names(const sph_ini *ini, sph_error *err)
             char where[SPH_WHERE_SIZE];
             sph__ini_where(ini, e, where, sizeof where);
             key_list(section, known, sizeof known);
+            key_hint(section, e->key, hint, sizeof hint);
             return sph__fail(err, SPH_ERROR_UNKNOWN_KEY,
-                             "%s: %s.%s: unknown key (known in [%s]: %s)",
-                             where, section, e->key, section, known);
+                             "%s: %s.%s: unknown key%s (known in [%s]: %s)",
+                             where, section, e->key, hint, section, known);
         }
     }
     for (i = 0; i < SECTION_COUNT; i++)

@@ -135,6 +135,73 @@ static void test_scene_unknown(void **state)
            SPH_ERROR_UNKNOWN_KEY, "test.ini:16:", "[boundary]");
 }
 
+/* The message of a scene that fails with SPH_ERROR_UNKNOWN_KEY, into
+** buf, for checks that a hint is absent. */
+static const char *unknown_msg(const char *text, const char *const *sets,
+                               int count, char *buf, size_t size)
+{
+    sph_world_def def = sph_default_world_def();
+    sph_world *w = NULL;
+    def.scene_text = text;
+    def.scene_path = "test.ini";
+    def.overrides = sets;
+    def.override_count = count;
+    assert_int_equal(sph_world_create(&def, &w), SPH_ERROR_UNKNOWN_KEY);
+    snprintf(buf, size, "%s", sph_world_errmsg(w));
+    sph_world_destroy(w);
+    return buf;
+}
+
+/* A misspelt or misplaced name is named with what was meant: one or two
+** edits (a swap of neighbours counts one) from a key of its section, the
+** one key it begins, or the sections where the key belongs. */
+static void test_scene_hints(void **state)
+{
+    const char *typo_section[] = {"fluidd.viscosity=1"};
+    const char *typo_key[] = {"fluid.viscosty=1"};
+    char buf[512];
+    (void)state;
+    /* one deletion, one swap, one substitution (the messages keep the
+    ** list of known keys) */
+    expect(scene(8, "stifness = 1e4", NULL), NULL, 0, SPH_ERROR_UNKNOWN_KEY,
+           "test.ini:8: fluid.stifness: unknown key; did you mean "
+           "'stiffness'?", "(known in [fluid]: density, stiffness");
+    expect(scene(7, "denstiy = 1000", NULL), NULL, 0, SPH_ERROR_UNKNOWN_KEY,
+           "test.ini:7:", "did you mean 'density'?");
+    expect(scene(11, "mix = 0 0", NULL), NULL, 0, SPH_ERROR_UNKNOWN_KEY,
+           "test.ini:11:", "did you mean 'min'?");
+    /* the beginning of exactly one key */
+    expect(scene(0, NULL, "[output]\nframe = 0.1\n"), NULL, 0,
+           SPH_ERROR_UNKNOWN_KEY, "test.ini:17:",
+           "did you mean 'frame_interval'?");
+    /* a key of other sections */
+    expect(scene(5, "viscosity = 1e-3", NULL), NULL, 0,
+           SPH_ERROR_UNKNOWN_KEY, "test.ini:5: simulation.viscosity",
+           "'viscosity' is a key of [fluid] (known in [simulation]");
+    expect(scene(9, "min = 0 0", NULL), NULL, 0, SPH_ERROR_UNKNOWN_KEY,
+           "test.ini:9:",
+           "'min' is a key of [container], [fluid_block], [obstacle]");
+    /* sections; an override that makes one is named as the override */
+    expect(scene(6, "[fluix]", NULL), NULL, 0, SPH_ERROR_UNKNOWN_KEY,
+           "test.ini:6: unknown section [fluix]; did you mean [fluid]?",
+           NULL);
+    expect(scene(0, NULL, NULL), typo_section, 1, SPH_ERROR_UNKNOWN_KEY,
+           "override 1 'fluidd.viscosity=1': unknown section [fluidd]; "
+           "did you mean [fluid]?", NULL);
+    expect(scene(0, NULL, NULL), typo_key, 1, SPH_ERROR_UNKNOWN_KEY,
+           "override 1 'fluid.viscosty=1': fluid.viscosty: unknown key; "
+           "did you mean 'viscosity'?", NULL);
+    /* nothing near: no hint. "visc" is 5 edits from viscosity and begins
+    ** two keys; "mn" is one edit from "min" but has only 2 letters */
+    assert_null(strstr(unknown_msg(scene(9, "visc = 1e-3", NULL), NULL, 0,
+                                   buf, sizeof buf), "did you mean"));
+    assert_non_null(strstr(buf, "fluid.visc: unknown key (known in"));
+    assert_null(strstr(unknown_msg(scene(11, "mn = 0 0", NULL), NULL, 0,
+                                   buf, sizeof buf), "did you mean"));
+    assert_null(strstr(unknown_msg(scene(0, NULL, "[boundary]\n"), NULL, 0,
+                                   buf, sizeof buf), "did you mean"));
+}
+
 static void test_scene_duplicate(void **state)
 {
     (void)state;
@@ -495,6 +562,7 @@ int main(void)
         cmocka_unit_test(test_scene_io),
         cmocka_unit_test(test_scene_syntax),
         cmocka_unit_test(test_scene_unknown),
+        cmocka_unit_test(test_scene_hints),
         cmocka_unit_test(test_scene_duplicate),
         cmocka_unit_test(test_scene_value),
         cmocka_unit_test_teardown(test_scene_locale, c_locale),
