@@ -109,6 +109,19 @@ def metrics(T, Z, Te, Ze):
     return speed, espeed, rms, best
 
 
+def richardson(coarse: float, mid: float, fine: float, ratio: float = 2.0):
+    """The limit h -> 0 of a figure e(h) = e0 + C h^p measured at h,
+    h / ratio and h / ratio^2 (Richardson extrapolation with the observed
+    order p = log(d1 / d2) / log(ratio), d1 = mid - coarse, d2 = fine -
+    mid): (e0, p), e0 = fine + d2 / (ratio^p - 1) = fine + d2^2 / (d1 -
+    d2). (nan, nan) when the differences do not shrink with one sign, so
+    that no such limit fits the three figures."""
+    d1, d2 = mid - coarse, fine - mid
+    if d1 == 0 or d2 / d1 <= 0 or abs(d2) >= abs(d1):
+        return float("nan"), float("nan")
+    return fine + d2 * d2 / (d1 - d2), float(np.log(d1 / d2) / np.log(ratio))
+
+
 def pysph_record(path=PYSPH_RECORD) -> dict:
     """{(code, a/h): (front speed, RMS)} of the committed PySPH
     comparison, or {} without its file."""
@@ -233,10 +246,36 @@ def case(out, quick: bool, threads: int = 0, extras: bool = False) -> Section:
                        f"{NEIGHBOURS_STRICT} neighbours: RMS (extra)",
                        strict_rms[res], "front definition", None)
                 for res in resolutions]
+    at = {res: metrics(*runs[res], Te, Ze) for res in resolutions}
+    rms_at = {res: at[res][2] for res in resolutions}
     for res in resolutions[:-1]:
-        s, _, r, _ = metrics(*runs[res], Te, Ze)
         results.append(Result("dam_break", f"a/h={res}: speed, RMS (extra)",
-                              s, f"RMS {r:.3f}", None))
+                              at[res][0], f"RMS {at[res][2]:.3f}", None))
+    # where the RMS error goes as h -> 0, for libsph and for PySPH's record
+    record = pysph_record()
+    limit, limit_text = (float("nan"), float("nan")), ""
+    if len(resolutions) == 3:
+        limit = richardson(*(rms_at[r] for r in resolutions))
+        theirs = (richardson(*(record[("PySPH", r)][1] for r in resolutions))
+                  if all(("PySPH", r) in record for r in resolutions)
+                  else (float("nan"), float("nan")))
+        results.append(Result(
+            "dam_break", f"RMS extrapolated to h -> 0, a/h = "
+            f"{', '.join(map(str, resolutions))} (extra)", limit[0],
+            f"order {limit[1]:.2f}; PySPH {theirs[0]:.3f}", None))
+        if np.isfinite(limit[0]):
+            pysph = ("" if not np.isfinite(theirs[0]) else
+                     f" (PySPH's RMS errors in the record below, at the "
+                     f"same resolutions, extrapolate to {theirs[0]:.3f}, "
+                     f"order {theirs[1]:.2f})")
+            grows = rms_at[resolutions[-1]] > rms_at[resolutions[0]]
+            passes = limit[0] <= 0.10
+            limit_text = f"""
+The RMS error {"grows" if grows else "falls"} with resolution ({", ".join(f"{rms_at[r]:.4f}" for r in resolutions)} at
+a/h = {resolutions}), by less at each halving of h. Richardson
+extrapolation of the three, with the order they show (p = {limit[1]:.2f}),
+puts it at {limit[0]:.3f} for h -> 0{pysph}: a finer
+resolution would {"" if passes else "not "}bring it under 0.10."""
     # what moves the figures: the fluid's viscosity and wall friction; and
     # what does not: the solver's modelling choices (same physical parameters)
     physical = [("nu = 1e-4", ["fluid.viscosity=1e-4"]),
@@ -306,7 +345,6 @@ runs is taken as the experiment."""
     table = ("The table shows" if sens else "The sensitivity runs at "
              "a/h = 80 (`make validate EXTRAS=1`, in "
              "`tests/validation/results/report.md`) show")
-    record = pysph_record()
     if ("PySPH", fine) in record:
         results.append(Result(
             "dam_break", f"PySPH, a/h={fine} (record): speed, RMS (extra)",
@@ -335,7 +373,7 @@ at a/h = {resolutions}{kept}.
 The front converges with resolution. It matches the first experimental
 point (T = 0.41) and the experiment's speed after T ~ 2, but runs ahead in
 between (0.8 < T < 2), the phase in which Martin & Moyce's gate is said to
-have been still opening (the best-fit shift above absorbs it).{gate_text}
+have been still opening (the best-fit shift above absorbs it).{limit_text}{gate_text}
 The scene's viscosity
 nu = 3e-4 m^2/s was chosen as an artificial viscosity (Monaghan
 alpha = 8 nu / (h c) ~ 0.07 at a/h = 40) before any comparison. {table}

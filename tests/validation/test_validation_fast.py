@@ -195,3 +195,20 @@ def test_report_names_its_run(tmp_path, capsys):
     assert ", quick run, " in head and "`make validate QUICK=1`" in head
     assert "`make validate EXTRAS=1` adds them" in head
     assert "conservation" in capsys.readouterr().out
+
+
+def test_richardson():
+    """e(h) = 0.12 - 0.3 h^1.5 at h = 1/40, 1/80, 1/160 gives back 0.12 and
+    the order 1.5 (also for a figure that falls, and for the ratio 3);
+    differences that change sign or do not shrink give no limit."""
+    for e0, c, p, ratio in ((0.12, -0.3, 1.5, 2.0), (0.05, 2.0, 1.0, 2.0),
+                            (1.0, 0.5, 2.0, 3.0)):
+        hs = [1 / 40, 1 / 40 / ratio, 1 / 40 / ratio ** 2]
+        limit, order = dam.richardson(*(e0 + c * h ** p for h in hs), ratio)
+        assert abs(limit - e0) <= 1e-12 and abs(order - p) <= 1e-9
+    for figs in ((0.10, 0.11, 0.105), (0.10, 0.11, 0.13), (0.1, 0.1, 0.1)):
+        assert all(np.isnan(dam.richardson(*figs)))
+    # the committed PySPH record's libsph figures at a/h = 40, 80, 160, by
+    # hand: d1 = 0.0126963, d2 = 0.00509, 0.117388 + d2^2 / (d1 - d2)
+    limit, order = dam.richardson(0.0996017, 0.112298, 0.117388)
+    assert abs(limit - 0.120794) <= 2e-6 and abs(order - 1.3186) <= 1e-3
