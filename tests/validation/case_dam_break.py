@@ -253,8 +253,8 @@ def case(out, quick: bool, threads: int = 0, extras: bool = False) -> Section:
                               at[res][0], f"RMS {at[res][2]:.3f}", None))
     # where the RMS error goes as h -> 0, for libsph and for PySPH's record
     record = pysph_record()
-    limit, limit_text = (float("nan"), float("nan")), ""
-    if len(resolutions) == 3:
+    limit_text = ""
+    if len(resolutions) == 3:  # a/h = 40, 80, 160: h halves each time
         limit = richardson(*(rms_at[r] for r in resolutions))
         theirs = (richardson(*(record[("PySPH", r)][1] for r in resolutions))
                   if all(("PySPH", r) in record for r in resolutions)
