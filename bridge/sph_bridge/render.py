@@ -120,6 +120,10 @@ def render_run(directory, field: str = "density", which: str = "last",
         raise ValueError(f"{directory}: no frames")
     chosen = _chosen(which, len(series))
     out = pathlib.Path(out) if out else directory / "png"
+    if out.suffix.lower() in (".png", ".gif", ".jpg", ".jpeg"):
+        raise ValueError(f"--out {out}: a directory for the pictures "
+                         f"(named {field}_NNNNNN.png inside it), not a "
+                         "picture's name")
     out.mkdir(parents=True, exist_ok=True)
     # the boundary is part 1 of the series: boundary.vtp at every time, or
     # (dynamic walls, moving obstacles) a frame of its own beside each

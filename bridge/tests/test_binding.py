@@ -96,7 +96,7 @@ def test_dynamic_wall_frames(hydro, cli, tmp_path):
 def test_render_refuses_bad_input(hydro, cli, tmp_path, capsys):
     """The renderer's command line names what is wrong and exits 2, and
     writes no picture folder: a folder without a series, frame numbers it
-    lacks, a damaged series."""
+    lacks, a picture's name given as the folder, a damaged series."""
     from sph_bridge.render import main as render
     run = tmp_path / "run"
     subprocess.run([str(cli), str(hydro), "--steps", "2", "--quiet", "--set",
@@ -105,11 +105,15 @@ def test_render_refuses_bad_input(hydro, cli, tmp_path, capsys):
     cases = [([str(tmp_path)], "no particles.pvd"),
              ([str(run), "--frames", "0,x"], "expected last, all or frame"),
              ([str(run), "--frames", "3"], "no frame 3: the run has frames "
-                                           "0 to 2")]
+                                           "0 to 2"),
+             ([str(run), "--out", str(tmp_path / "f2.PNG")],
+              f"--out {tmp_path / 'f2.PNG'}: a directory for the pictures "
+              "(named density_NNNNNN.png inside it)")]
     for argv, want in cases:
         assert render(argv) == 2
         assert want in capsys.readouterr().err
     assert not (tmp_path / "png").exists() and not (run / "png").exists()
+    assert not (tmp_path / "f2.PNG").exists()
     assert render([str(run), "--frames", "0,2"]) == 0
     assert sorted(p.name for p in (run / "png").iterdir()) == [
         "density_000000.png", "density_000002.png"]
