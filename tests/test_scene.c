@@ -45,19 +45,24 @@ static char *scene(int line, const char *with, const char *extra)
     return buf;
 }
 
-static void expect(const char *text, const char *const *sets, int count,
-                   int32_t status, const char *part1, const char *part2)
+/* sph_world_create of scene text named test.ini, with overrides. */
+static int32_t try_scene(const char *text, const char *const *sets,
+                         int count, sph_world **w)
 {
     sph_world_def def = sph_default_world_def();
-    sph_world *w = NULL;
-    int32_t rc;
-    const char *msg;
     def.scene_text = text;
     def.scene_path = "test.ini";
     def.overrides = sets;
     def.override_count = count;
-    rc = sph_world_create(&def, &w);
-    msg = sph_world_errmsg(w);
+    return sph_world_create(&def, w);
+}
+
+static void expect(const char *text, const char *const *sets, int count,
+                   int32_t status, const char *part1, const char *part2)
+{
+    sph_world *w = NULL;
+    int32_t rc = try_scene(text, sets, count, &w);
+    const char *msg = sph_world_errmsg(w);
     if (rc != status || (part1 && !strstr(msg, part1)) ||
         (part2 && !strstr(msg, part2))) {
         print_error("got %s '%s'; wanted %s with '%s' and '%s'\n",
@@ -140,13 +145,8 @@ static void test_scene_unknown(void **state)
 static const char *unknown_msg(const char *text, const char *const *sets,
                                int count, char *buf, size_t size)
 {
-    sph_world_def def = sph_default_world_def();
     sph_world *w = NULL;
-    def.scene_text = text;
-    def.scene_path = "test.ini";
-    def.overrides = sets;
-    def.override_count = count;
-    assert_int_equal(sph_world_create(&def, &w), SPH_ERROR_UNKNOWN_KEY);
+    assert_int_equal(try_scene(text, sets, count, &w), SPH_ERROR_UNKNOWN_KEY);
     snprintf(buf, size, "%s", sph_world_errmsg(w));
     sph_world_destroy(w);
     return buf;

@@ -197,7 +197,8 @@ def case(out, quick: bool, threads: int = 0, extras: bool = False) -> Section:
                          f"dam break a/h = {res}, T = {T[-1]:.2f}")
         w.close()
     fine = resolutions[-1]
-    speed, espeed, rms, (shift, rms_shift) = metrics(*runs[fine], Te, Ze)
+    at = {res: metrics(*runs[res], Te, Ze) for res in resolutions}
+    speed, espeed, rms, (shift, rms_shift) = at[fine]
     strict_rms = {res: metrics(runs[res][0], np.array(strict[res]),
                                Te, Ze)[2] for res in resolutions}
     area = area_kept(20, 2.0 if quick else 4.0, threads)
@@ -246,7 +247,6 @@ def case(out, quick: bool, threads: int = 0, extras: bool = False) -> Section:
                        f"{NEIGHBOURS_STRICT} neighbours: RMS (extra)",
                        strict_rms[res], "front definition", None)
                 for res in resolutions]
-    at = {res: metrics(*runs[res], Te, Ze) for res in resolutions}
     rms_at = {res: at[res][2] for res in resolutions}
     for res in resolutions[:-1]:
         results.append(Result("dam_break", f"a/h={res}: speed, RMS (extra)",
@@ -294,7 +294,7 @@ resolution would {"" if passes else "not "}bring it under 0.10."""
                                           "simulation.time_step=1e-3"]),
                  (CORRECTED, ["fluid.gradient_correction=true"])]
     sens, water, corrected = [], None, None
-    free = metrics(*runs[80], Te, Ze)[::2] if 80 in runs else None
+    free = at[80][::2] if 80 in at else None
     choice_rms = [free[1]] if free else []
     for label, extra in (physical + modelling if extras else []):
         T, Z, w = run(80, threads, extra)
