@@ -1005,6 +1005,27 @@ static int32_t cross_check(const sph_scene *s, const char *container_where,
                                  "obstacle at %s",
                                  s->particles[i].where,
                                  s->obstacles[j].where);
+        /* two at one point (across a periodic axis too) feel the same
+           forces, and between them the kernel's gradient is 0: they
+           would move as one particle of twice the mass for ever */
+        for (j = 0; j < i; j++) {
+            double d2 = 0.0;
+            for (a = 0; a < s->dimension; a++) {
+                double d = fabs(s->particles[i].position[a] -
+                                s->particles[j].position[a]);
+                double len = s->container_max[a] - s->container_min[a];
+                if (s->periodic[a] && len - d < d)
+                    d = len - d;
+                d2 += d * d;
+            }
+            if (d2 <= GEO_EPS * GEO_EPS * s->spacing * s->spacing)
+                return sph__fail(err, SPH_ERROR_RANGE,
+                                 "%s: particle.position is the position of "
+                                 "the particle at %s: the two would move "
+                                 "as one particle of twice the mass",
+                                 s->particles[i].where,
+                                 s->particles[j].where);
+        }
     }
     return SPH_OK;
 }

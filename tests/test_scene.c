@@ -382,6 +382,23 @@ static void test_scene_range(void **state)
            "fluid_block at test.ini:13", NULL);
     expect(scene(0, NULL, "[particle]\nposition = 0.1 0.05\n"), NULL, 0,
            SPH_OK, NULL, NULL);
+    /* two particles at one point stay together: by hand, each of the
+       pair's sums (2.9) is twice one alone's and the pressure gradient
+       between them is 0, so both get the same acceleration each step
+       (measured before this check: still at one point after bouncing
+       off the floor, 0.3 s); the same point across a periodic axis too;
+       a quarter spacing apart they are two (they part on the floor) */
+    expect(scene(0, NULL, "[particle]\nposition = 0.15 0.15\n"
+                          "[particle]\nposition = 0.15 0.15\n"),
+           NULL, 0, SPH_ERROR_RANGE, "test.ini:18: particle.position is the "
+           "position of the particle at test.ini:16", "twice the mass");
+    expect(scene(12, "max = 0.2 0.2\nperiodic = x",
+                 "[particle]\nposition = 0 0.15\n"
+                 "[particle]\nposition = 0.2 0.15\n"),
+           NULL, 0, SPH_ERROR_RANGE, "test.ini:19:", "test.ini:17");
+    expect(scene(0, NULL, "[particle]\nposition = 0.15 0.15\n"
+                          "[particle]\nposition = 0.1525 0.15\n"),
+           NULL, 0, SPH_OK, NULL, NULL);
     expect(scene(12, "max = 0.205 0.2\nperiodic = x", NULL), NULL, 0,
            SPH_ERROR_RANGE, "test.ini:10:", "container.periodic");
     expect(scene(12, "max = 0.05 0.2\nperiodic = x", NULL), NULL,
