@@ -1,8 +1,9 @@
 /*
 ** body_force.c - the force of the fluid on each solid body (sph.h): the
 ** container's walls and each obstacle, from the current state. The pair
-** sum is wcsph's (sph__body_force), the motion boundary.c's; here the
-** bodies' particle ranges and the checks of the public calls.
+** sum is wcsph's (sph__body_force), the motion boundary.c's and
+** floating.c's; here the bodies' particle ranges and the checks of the
+** public calls.
 */
 #include "boundary.h"
 #include "wcsph.h"
@@ -64,5 +65,27 @@ int32_t sph_world_body_moves(sph_world *w, int32_t body, int32_t *moves)
     if (rc != SPH_OK)
         return rc;
     *moves = sph__body_moves(w, body, w->time);
+    return SPH_OK;
+}
+
+int32_t sph_world_body_displacement(sph_world *w, int32_t body,
+                                    double displacement[3])
+{
+    int32_t rc = check_body(w, body, displacement,
+                            "sph_world_body_displacement", "displacement");
+    if (rc != SPH_OK)
+        return rc;
+    sph__body_displacement(w, body, w->time, displacement);
+    if (w->p.dim == 2)
+        displacement[2] = 0.0;
+    return SPH_OK;
+}
+
+int32_t sph_world_body_mass(sph_world *w, int32_t body, double *mass)
+{
+    int32_t rc = check_body(w, body, mass, "sph_world_body_mass", "mass");
+    if (rc != SPH_OK)
+        return rc;
+    *mass = w->floats ? w->floats[body].mass : 0.0;
     return SPH_OK;
 }

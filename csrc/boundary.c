@@ -13,7 +13,8 @@
 ** feels the wall's velocity through the no-slip term (wcsph.c,
 ** sph_wall_pair) and iisph's continuity source; pressure needs nothing
 ** more, but for extrapolated walls, which take the body's acceleration
-** (sph__body_acceleration).
+** (sph__body_acceleration). A floating obstacle (floating.c) is placed
+** from its state instead: where gravity and the fluid have moved it.
 */
 #include "boundary.h"
 #include "wcsph.h"
@@ -40,6 +41,15 @@ static void motion(const sph_world *w, int32_t body, double t, double d[3],
     double since, tau, s = 0.0, c = 0.0, omega = 0.0, r = 1.0, dr = 0.0;
     double ddr = 0.0;
     int32_t a;
+    if (o && o->density > 0.0) { /* floating: its state (floating.c) */
+        const sph_float_body *f = &w->floats[body];
+        for (a = 0; a < 3; a++) {
+            d[a] = f->d[a];
+            v[a] = f->v[a];
+            acc[a] = f->acc[a];
+        }
+        return;
+    }
     if (!o || t < o->move_from) {
         for (a = 0; a < 3; a++)
             d[a] = v[a] = acc[a] = 0.0;
@@ -69,6 +79,13 @@ static void motion(const sph_world *w, int32_t body, double t, double d[3],
     }
 }
 
+void sph__body_displacement(const sph_world *w, int32_t body, double t,
+                            double d[3])
+{
+    double v[3], acc[3];
+    motion(w, body, t, d, v, acc);
+}
+
 void sph__body_velocity(const sph_world *w, int32_t body, double t,
                         double v[3])
 {
@@ -88,6 +105,8 @@ int sph__body_moves(const sph_world *w, int32_t body, double t)
     const sph_scene_box *o =
         body > 0 ? &w->scene.obstacles[body - 1] : NULL;
     int32_t a;
+    if (o && o->density > 0.0)
+        return 1; /* floating */
     for (a = 0; o && a < w->p.dim; a++)
         if ((o->velocity[a] != 0.0 && t < o->move_until) ||
             (o->amplitude[a] != 0.0 && o->period > 0.0))

@@ -20,8 +20,13 @@ SPH_INTERNAL int sph__boundary_init(sph_world *w);
 ** otherwise does nothing. */
 SPH_INTERNAL void sph__boundary_place(sph_world *w);
 /* Whether body k moves at time t or will later: a translation not yet
-** over, or an oscillation (0 for the container's walls). */
+** over, an oscillation, or a floating body (0 for the container's
+** walls). */
 SPH_INTERNAL int sph__body_moves(const sph_world *w, int32_t body, double t);
+/* Displacement of body k from its place at t = 0, at time t [m] (a
+** floating body's: its state now, whatever t). */
+SPH_INTERNAL void sph__body_displacement(const sph_world *w, int32_t body,
+                                         double t, double d[3]);
 /* Velocity of body k at time t [m/s] (0 for the container's walls). */
 SPH_INTERNAL void sph__body_velocity(const sph_world *w, int32_t body,
                                      double t, double v[3]);

@@ -7,7 +7,8 @@
 ** binning, which fixes the order of every sum), iisph's pressures (the
 ** next solve's start), the block partials of the last passes (the next
 ** step's size comes from their largest speed and acceleration), time,
-** step and the last solve's figures. Densities, wall pressures and the
+** step and the last solve's figures, and the floating obstacles' state
+** (floating.c). Densities, wall pressures and the
 ** grid follow from the positions, so a world built from the same scene
 ** that is given these, then binned and summed again, steps on exactly as
 ** the saved one would, for any thread count.
@@ -20,6 +21,9 @@
 **     double time, dt_last, solver_error;  int64 step;  int32 iterations
 **     sph_real x[dim][n], v[dim][n];  int32 id[n];  sph_real press[n]
 **                                       (iisph only)
+**     double floats[nbodies][10]        mass, displacement, velocity and
+**                                       acceleration of each body (with
+**                                       a floating obstacle only)
 **     double partial[nblocks][RED_COUNT]
 **     uint64 FNV-1a of everything before
 ** It is written to PATH.tmp and renamed over PATH, so PATH is always a
@@ -109,6 +113,8 @@ static uint64_t boundary_hash(const sph_world *w)
         }
         if (o->ramp > 0.0) /* after 1.6.0 */
             h = fnv(h, &o->ramp, sizeof o->ramp);
+        if (o->density > 0.0) /* after 1.10.0 */
+            h = fnv(h, &o->density, sizeof o->density);
     }
     return h;
 }
@@ -155,7 +161,7 @@ static void world_header(const sph_world *w, header *h)
 
 /* The arrays after the header, in the file's order, and their bytes:
 ** the one list that writing and reading follow. Returns their count. */
-#define MAX_ARRAYS 9
+#define MAX_ARRAYS 10
 static int state_arrays(const sph_world *w, void **ptr, size_t *bytes)
 {
     const size_t n = (size_t)w->n, reals = n * sizeof(sph_real);
@@ -173,6 +179,10 @@ static int state_arrays(const sph_world *w, void **ptr, size_t *bytes)
     if (w->p.solver == SPH_SOLVER_IISPH) {
         ptr[k] = w->press;
         bytes[k++] = reals;
+    }
+    if (w->floats) {
+        ptr[k] = w->floats;
+        bytes[k++] = (size_t)w->nbodies * sizeof *w->floats;
     }
     ptr[k] = w->partial;
     bytes[k++] = (size_t)w->nblocks * RED_COUNT * sizeof(double);
@@ -352,6 +362,34 @@ static int32_t check_values(sph_world *w, const char *path,
     return SPH_OK;
 }
 
+/* Each floating body's saved state finite, its mass the scene's.
+** body: the arrays as in the file. */
+static int32_t check_floats(sph_world *w, const char *path,
+                            const unsigned char *body)
+{
+    void *ptr[MAX_ARRAYS];
+    size_t bytes[MAX_ARRAYS], at = 0;
+    int k, count = state_arrays(w, ptr, bytes);
+    int32_t j, a;
+    if (!w->floats)
+        return SPH_OK;
+    for (k = 0; k < count && ptr[k] != (void *)w->floats; k++)
+        at += bytes[k];
+    for (j = 0; j < w->nbodies; j++) {
+        sph_float_body f;
+        int ok = 1;
+        memcpy(&f, body + at + (size_t)j * sizeof f, sizeof f);
+        for (a = 0; a < 3; a++)
+            ok &= isfinite(f.d[a]) && isfinite(f.v[a]) && isfinite(f.acc[a]);
+        if (!ok || f.mass != w->floats[j].mass)
+            return sph__world_fail(w, SPH_ERROR_VALUE,
+                                   "%s: body %d's %s", path, j,
+                                   ok ? "mass differs from this scene's"
+                                      : "state is not finite");
+    }
+    return SPH_OK;
+}
+
 /* The ids must be a permutation of 0 .. n-1 (reads go through them).
 ** ids: as in the file (not aligned: read by memcpy). */
 static int32_t check_ids(sph_world *w, const char *path,
@@ -424,6 +462,8 @@ int32_t sph_world_restore(sph_world *w, const char *path)
                                           sizeof(sph_real));
     if (rc == SPH_OK)
         rc = check_values(w, path, r.p, f.solver == SPH_SOLVER_IISPH);
+    if (rc == SPH_OK)
+        rc = check_floats(w, path, r.p);
     if (rc != SPH_OK) { /* the world is as it was */
         sph__free(&w->alloc, data);
         return rc;

@@ -202,6 +202,14 @@ static const key_spec KEYS[] = {
      "starts at rest; 0 = the full amplitude at once. Needs an "
      "amplitude.",
      BOX(ramp)},
+    {"obstacle", "density", KT_NUMBER, "0", 0, INF, 0, 0, ">= 0", "kg/m^3",
+     "Density of a body free to translate: > 0 makes it float or sink "
+     "under gravity and the fluid's force, its mass the density times its "
+     "box's volume (per metre of depth in 2-D); it does not turn, and the "
+     "container's walls and the other obstacles stop it. 0 = fixed, or "
+     "the prescribed motion of velocity and amplitude, which it excludes. "
+     "Needs walls on every axis and a box inside the container.",
+     BOX(density)},
 
     {"output", "frame_interval", KT_NUMBER, "0.02", 0, INF, 0, 0, ">= 0", "s",
      "Simulated time between VTK frames; 0 = first and last frame only.",
@@ -908,6 +916,49 @@ static int32_t check_motion(const sph_scene *s, const sph_scene_box *b,
     return SPH_OK;
 }
 
+/* A floating obstacle (floating.c): no prescribed motion, walls on every
+** axis to stop it, and a start clear of the walls and of the other
+** obstacles, which it may touch but not overlap. */
+static int32_t check_floating(const sph_scene *s, int32_t k,
+                              sph_error *err)
+{
+    const sph_scene_box *b = &s->obstacles[k];
+    int32_t a, j;
+    for (a = 0; a < s->dimension; a++) {
+        if (b->velocity[a] != 0.0 || b->amplitude[a] != 0.0)
+            return sph__fail(err, SPH_ERROR_RANGE,
+                             "%s: obstacle.density: a floating obstacle "
+                             "moves by gravity and the fluid's force, not "
+                             "by obstacle.%s", b->where,
+                             b->velocity[a] != 0.0 ? "velocity"
+                                                   : "amplitude");
+        if (s->periodic[a])
+            return sph__fail(err, SPH_ERROR_RANGE,
+                             "%s: obstacle.density: a floating obstacle "
+                             "needs walls on every axis to stop it (%c is "
+                             "in container.periodic)", b->where, AXIS[a]);
+    }
+    if (b->move_from != 0.0 || b->move_until != 0.0 || b->period != 0.0 ||
+        b->ramp != 0.0)
+        return sph__fail(err, SPH_ERROR_RANGE,
+                         "%s: obstacle.density: a floating obstacle takes "
+                         "no move_from, move_until, period or ramp",
+                         b->where);
+    if (check_box(s, b, "obstacle", s->container_min, s->container_max,
+                  "the container (a floating obstacle starts inside it)",
+                  err) != SPH_OK)
+        return SPH_ERROR_RANGE;
+    for (j = 0; j < s->obstacle_count; j++)
+        if (j != k && boxes_overlap(b, &s->obstacles[j], s->dimension,
+                                    GEO_EPS * s->spacing))
+            return sph__fail(err, SPH_ERROR_RANGE,
+                             "%s: obstacle.density: a floating obstacle "
+                             "may touch others but not overlap them, as "
+                             "it does the obstacle at %s", b->where,
+                             s->obstacles[j].where);
+    return SPH_OK;
+}
+
 static int32_t cross_check(const sph_scene *s, const char *container_where,
                            sph_error *err)
 {
@@ -971,6 +1022,8 @@ static int32_t cross_check(const sph_scene *s, const char *container_where,
                                outer_hi, "the container's walls", err);
         if (rc == SPH_OK)
             rc = check_motion(s, &s->obstacles[i], outer_lo, outer_hi, err);
+        if (rc == SPH_OK && s->obstacles[i].density > 0.0)
+            rc = check_floating(s, i, err);
         if (rc != SPH_OK)
             return rc;
     }

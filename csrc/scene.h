@@ -31,6 +31,9 @@ typedef struct sph_scene_box {
     double period;          /* s: P; 0 with no oscillation */
     double ramp;            /* s: the oscillation's amplitude grows over
                                [move_from, move_from + ramp); 0: at once */
+    double density;         /* kg/m^3: an obstacle free to translate
+                               under gravity and the fluid's force
+                               (floating.c); 0: fixed or prescribed */
     int32_t hydrostatic;    /* 0/1: a fluid block starts compressed to its
                                hydrostatic pressure (geometry.c) */
     char where[SPH_WHERE_SIZE]; /* location of the section, for messages */

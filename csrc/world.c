@@ -23,6 +23,7 @@
 #include "kernel.h"
 #include "stats.h"
 #include "eos.h"
+#include "floating.h"
 #include "iisph.h"
 #include "wcsph.h"
 
@@ -365,6 +366,10 @@ static int allocate(sph_world *w, int64_t nf, int64_t nb)
     w->nbodies = w->scene.obstacle_count + 1;
     w->body_start = (int64_t *)sph__calloc(
         &w->alloc, (size_t)w->nbodies + 1, sizeof(int64_t));
+    if (sph__floating_any(&w->scene) &&
+        !(w->floats = (sph_float_body *)sph__calloc(
+              &w->alloc, (size_t)w->nbodies, sizeof *w->floats)))
+        return 0;
     if (w->p.extrapolated_wall &&
         !(w->body_ga = (double(*)[3])sph__calloc(
               &w->alloc, (size_t)w->nbodies, sizeof *w->body_ga)))
@@ -471,6 +476,7 @@ static int32_t build(sph_world *w, const sph_world_def *def)
     }
     for (i = 0; i < nf; i++)
         w->id[i] = (int32_t)i;
+    sph__floating_init(w);
     if (!sph__boundary_init(w))
         return sph__world_fail(w, SPH_ERROR_NOMEM, "out of memory");
     sph__world_rebin(w);
@@ -587,6 +593,7 @@ void sph_world_destroy(sph_world *w)
     sph__free(&alloc, w->bid);
     sph__free(&alloc, w->body_start);
     sph__free(&alloc, w->body_ga);
+    sph__free(&alloc, w->floats);
     sph__free(&alloc, w->partial);
     sph__scene_free(&w->scene, &alloc);
     sph__free(&alloc, w);
@@ -661,6 +668,8 @@ int32_t sph_world_step(sph_world *w)
         if (rc != SPH_OK)
             return rc; /* nothing moved; the world stays usable */
     }
+    if (w->floats) /* from the forces of this state, as the fluid */
+        sph__floating_advance(w, dt);
     t1 = now_s();
     sph__integrate(w, dt);
     w->time += dt;

@@ -44,6 +44,14 @@ typedef struct sph_params {
     double dshape2_lattice; /* sum_j (dW/dq / alpha)^2 over the lattice */
 } sph_params;
 
+/* A floating obstacle's state (floating.c): its displacement from its
+** place at t = 0, velocity and last acceleration; mass 0 for a body that
+** does not float. */
+typedef struct sph_float_body {
+    double mass;           /* kg (per metre of depth in 2-D) */
+    double d[3], v[3], acc[3];
+} sph_float_body;
+
 /* Quantities reduced per block of SPH_BLOCK particles, then over blocks in
 ** order; the indices into a block's row of partials. */
 enum {
@@ -113,6 +121,8 @@ struct sph_world {
        order, which each step's placement starts from, and a spare array */
     sph_real *b0x[3], *b0n[3], *b0c, *b0depth, *bspare;
     double body_speed;     /* largest speed of a body now [m/s] */
+    sph_float_body *floats; /* floating obstacles only (else NULL): the
+                              state of each body k (floating.c) */
 
     /* iisph only (NULL for wcsph), in the fluid's slot order */
     sph_real *press;       /* pressure, kept for the next step's start */

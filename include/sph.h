@@ -50,9 +50,9 @@ extern "C" {
 #endif
 
 #define SPH_VERSION_MAJOR 1
-#define SPH_VERSION_MINOR 10
+#define SPH_VERSION_MINOR 11
 #define SPH_VERSION_PATCH 0
-#define SPH_VERSION_STRING "1.10.0"
+#define SPH_VERSION_STRING "1.11.0"
 /* MAJOR * 10000 + MINOR * 100 + PATCH; compare with sph_version(). */
 #define SPH_VERSION_NUMBER \
     (SPH_VERSION_MAJOR * 10000 + SPH_VERSION_MINOR * 100 + SPH_VERSION_PATCH)
@@ -272,21 +272,40 @@ SPH_API int32_t sph_world_body_force(sph_world *w, int32_t body,
 ** A r sin(2 pi (t - move_from) / P), see scenes/README.md); the
 ** container never moves;
 ** velocity[2] = 0 in 2-D. A moving obstacle translates as the scene
-** prescribes, whatever the fluid does. SPH_ERROR_ARGUMENT for a body out
-** of range.
+** prescribes, whatever the fluid does; a floating one (obstacle.density,
+** since 1.11.0) at the velocity gravity and the fluid have given it.
+** SPH_ERROR_ARGUMENT for a body out of range.
 */
 SPH_API int32_t sph_world_body_velocity(sph_world *w, int32_t body,
                                         double velocity[3]);
 /*
 ** Whether a body moves now or will later (since 1.6.0): *moves = 1 for an
 ** obstacle with an obstacle.velocity before its obstacle.move_until
-** (also while it waits for its obstacle.move_from) or with an
-** obstacle.amplitude, else 0, the container always 0. An output that
+** (also while it waits for its obstacle.move_from), with an
+** obstacle.amplitude or floating (since 1.11.0), else 0, the container
+** always 0. An output that
 ** sends the boundary once can ask this to send it with every state
 ** instead. SPH_ERROR_ARGUMENT for a body out of range or moves NULL.
 */
 SPH_API int32_t sph_world_body_moves(sph_world *w, int32_t body,
                                      int32_t *moves);
+/*
+** The displacement [m] of a body from where the scene puts it, now (since
+** 1.11.0): a prescribed obstacle's translation plus oscillation, a
+** floating one's where gravity and the fluid have moved it; the
+** container's is 0; displacement[2] = 0 in 2-D. SPH_ERROR_ARGUMENT for a
+** body out of range or displacement NULL.
+*/
+SPH_API int32_t sph_world_body_displacement(sph_world *w, int32_t body,
+                                            double displacement[3]);
+/*
+** The mass [kg; kg per metre of depth in 2-D] of a floating obstacle
+** (since 1.11.0): obstacle.density times its box's volume; 0 for the
+** container and for fixed or prescribed obstacles. SPH_ERROR_ARGUMENT
+** for a body out of range or mass NULL.
+*/
+SPH_API int32_t sph_world_body_mass(sph_world *w, int32_t body,
+                                    double *mass);
 
 /* Wall-clock time spent per phase since creation (not simulated data: it
 ** differs from run to run). */

@@ -27,20 +27,6 @@ static const char *const PLUNGER =
     "[obstacle]\nmin = 0.08 0.12\nmax = 0.12 0.22\n"
     "velocity = 0 -0.2\nmove_until = 0.3\n";
 
-static void expect_error(const char *text, int32_t code, const char *what)
-{
-    sph_world_def def = sph_default_world_def();
-    sph_world *w = NULL;
-    def.scene_text = text;
-    def.scene_path = "test.ini";
-    assert_int_equal(sph_world_create(&def, &w), code);
-    if (!strstr(sph_world_errmsg(w), what)) {
-        print_error("message '%s' lacks '%s'\n", sph_world_errmsg(w), what);
-        fail();
-    }
-    sph_world_destroy(w);
-}
-
 static void test_scene_checks(void **state)
 {
     char text[1024];

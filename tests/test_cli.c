@@ -510,6 +510,20 @@ static const char *last_line(char *text)
     return text + n;
 }
 
+/* The last count numbers of csv's last row into c, in order (csv is cut
+** short there). */
+static void last_numbers(char *csv, double *c, int count)
+{
+    char *row = csv + (last_line(csv) - csv);
+    int n;
+    for (n = count - 1; n >= 0; n--) {
+        char *comma = strrchr(row, ',');
+        assert_non_null(comma);
+        c[n] = strtod(comma + 1, NULL);
+        *comma = '\0';
+    }
+}
+
 /* With obstacles, stats.csv ends with the force on each of them and its
 ** torque, the library's sph_world_body_force in the state of the row's
 ** step (here
@@ -517,7 +531,7 @@ static const char *last_line(char *text)
 static void test_cli_obstacle_forces(void **state)
 {
     const char *sets[] = {"output.frame_interval=0"};
-    char *csv = stats_of("scenes/slabs_2d.ini", 1000, "forces"), *row;
+    char *csv = stats_of("scenes/slabs_2d.ini", 1000, "forces");
     sph_world *w;
     double f1[6], f2[6], c[12];
     int n;
@@ -529,13 +543,7 @@ static void test_cli_obstacle_forces(void **state)
                                 "obstacle_2_force_y,obstacle_2_force_z,"
                                 "obstacle_2_torque_x,obstacle_2_torque_y,"
                                 "obstacle_2_torque_z\n"));
-    row = csv + (last_line(csv) - csv);
-    for (n = 0; n < 12; n++) { /* the row's last twelve numbers */
-        char *comma = strrchr(row, ',');
-        assert_non_null(comma);
-        c[11 - n] = strtod(comma + 1, NULL);
-        *comma = '\0';
-    }
+    last_numbers(csv, c, 12);
     w = open_scene("scenes/slabs_2d.ini", sets, 1, 0);
     for (n = 0; n < 1000; n++)
         assert_int_equal(sph_world_step(w), SPH_OK);
@@ -547,6 +555,37 @@ static void test_cli_obstacle_forces(void **state)
     for (n = 0; n < 6; n++) {
         assert_near(c[n], f1[n], 1e-11 * fabs(f1[n]) + 1e-300);
         assert_near(c[6 + n], f2[n], 1e-11 * fabs(f2[n]) + 1e-300);
+    }
+    sph_world_destroy(w);
+    free(csv);
+}
+
+/* A floating obstacle's stats.csv columns, after the forces: its
+** displacement and velocity, the library's in the state of the row's
+** step (floating_box_2d.ini, 500 steps, 0.07 s: rising). */
+static void test_cli_floating_columns(void **state)
+{
+    char *csv = stats_of("scenes/floating_box_2d.ini", 500, "floating");
+    sph_world *w;
+    double d[3], u[3], c[6];
+    int n;
+    (void)state;
+    assert_non_null(strstr(csv, ",obstacle_1_torque_z,"
+                                "obstacle_1_displacement_x,"
+                                "obstacle_1_displacement_y,"
+                                "obstacle_1_displacement_z,"
+                                "obstacle_1_velocity_x,obstacle_1_velocity_y,"
+                                "obstacle_1_velocity_z\n"));
+    last_numbers(csv, c, 6);
+    w = open_scene("scenes/floating_box_2d.ini", NULL, 0, 0);
+    for (n = 0; n < 500; n++)
+        assert_int_equal(sph_world_step(w), SPH_OK);
+    sph_world_body_displacement(w, 1, d);
+    sph_world_body_velocity(w, 1, u);
+    assert_true(u[1] != 0.0); /* it moves */
+    for (n = 0; n < 3; n++) {
+        assert_near(c[n], d[n], 1e-11 * fabs(d[n]) + 1e-300);
+        assert_near(c[3 + n], u[n], 1e-11 * fabs(u[n]) + 1e-300);
     }
     sph_world_destroy(w);
     free(csv);
@@ -644,6 +683,7 @@ int main(void)
         cmocka_unit_test(test_cli_run_outputs),
         cmocka_unit_test(test_cli_tiny_frame_interval),
         cmocka_unit_test(test_cli_obstacle_forces),
+        cmocka_unit_test(test_cli_floating_columns),
         cmocka_unit_test(test_cli_reused_out_dir),
         cmocka_unit_test(test_cli_boundary_frames),
         cmocka_unit_test(test_cli_moving_frames),

@@ -3,7 +3,8 @@
 ** mutated thousands of ways with a fixed seed (bytes flipped, spans cut,
 ** lines repeated, values swapped for extremes, sections added, text cut
 ** short), each either build a world that steps and reads back finite
-** numbers (the forces on its bodies and their velocities too), or fail
+** numbers (the forces on its bodies, their velocities, displacements
+** and masses too), or fail
 ** with a known status and a message that starts with the scene's name
 ** and, where it names a line, a line the text has.
 ** Under `make asan` the same runs check every access and every free.
@@ -51,6 +52,7 @@ static const char *const LINES[] = {
     "layers = 1000000", "periodic = x", "periodic = xyz",
     "boundary_pressure = dynamic", "solver = iisph", "adaptive = true",
     "dimension = 3", "spacing = 1e-6", "time_step = 1e30", "\t", "\r",
+    "density = 500",
 };
 
 static const char BYTES[] = "\n\r\t =[]#;.-+e0123456789xyz\x7f\xff\x80";
@@ -204,14 +206,17 @@ static void check_world(sph_world *w, const char *text)
     }
     assert_true(sph_world_body_count(w) >= 1);
     for (body = 0; body < sph_world_body_count(w); body++) {
-        double f[3], t[3], u[3];
+        double f[3], t[3], u[3], d[3], m;
         assert_int_equal(sph_world_body_force(w, body, f, t), SPH_OK);
         assert_int_equal(sph_world_body_velocity(w, body, u), SPH_OK);
+        assert_int_equal(sph_world_body_displacement(w, body, d), SPH_OK);
+        assert_int_equal(sph_world_body_mass(w, body, &m), SPH_OK);
         if (!isfinite(f[0] + f[1] + f[2] + t[0] + t[1] + t[2] + u[0] + u[1] +
-                      u[2])) {
+                      u[2] + d[0] + d[1] + d[2] + m)) {
             print_error("body %d: force %g %g %g, torque %g %g %g, velocity "
-                        "%g %g %g\n--- scene:\n%s\n", body, f[0], f[1], f[2],
-                        t[0], t[1], t[2], u[0], u[1], u[2], text);
+                        "%g %g %g, displacement %g %g %g, mass %g\n--- "
+                        "scene:\n%s\n", body, f[0], f[1], f[2], t[0], t[1],
+                        t[2], u[0], u[1], u[2], d[0], d[1], d[2], m, text);
             fail();
         }
     }
@@ -271,7 +276,7 @@ static const char *const SCENES[] = {
     "scenes/dam_break_3d.ini",        "scenes/hydrostatic_2d.ini",
     "scenes/single_particle_2d.ini",  "scenes/slabs_2d.ini",
     "scenes/dam_break_obstacle_2d.ini", "scenes/dam_break_gate_2d.ini",
-    "scenes/wave_flume_2d.ini",
+    "scenes/wave_flume_2d.ini",       "scenes/floating_box_2d.ini",
     "tests/validation/scenes/poiseuille_2d.ini",
 };
 

@@ -66,6 +66,23 @@ static inline sph_world *make_world(const char *text, const char *const *sets,
     return create_world(text, "test.ini", sets, count, threads);
 }
 
+/* A world of scene text (named test.ini) fails with code and a message
+** that contains what. */
+static inline void expect_error(const char *text, int32_t code,
+                                const char *what)
+{
+    sph_world_def def = sph_default_world_def();
+    sph_world *w = NULL;
+    def.scene_text = text;
+    def.scene_path = "test.ini";
+    assert_int_equal(sph_world_create(&def, &w), code);
+    if (!strstr(sph_world_errmsg(w), what)) {
+        print_error("message '%s' lacks '%s'\n", sph_world_errmsg(w), what);
+        fail();
+    }
+    sph_world_destroy(w);
+}
+
 /* A world of the scene file at path. */
 static inline sph_world *open_scene(const char *path, const char *const *sets,
                                     int count, int threads)

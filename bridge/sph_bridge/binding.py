@@ -20,12 +20,13 @@ import threading
 
 import numpy as np
 
-#: The ABI this binding was written for: major version 1, at least 1.6.0
+#: The ABI this binding was written for: major version 1, at least 1.11.0
 #: (sph_world_read_f32; the solver figures at the end of sph_stats;
 #: sph_world_save and sph_world_restore; sph_world_body_force;
-#: sph_world_body_velocity; sph_world_body_moves).
+#: sph_world_body_velocity; sph_world_body_moves; since 1.11.0
+#: sph_world_body_displacement and sph_world_body_mass).
 ABI_MAJOR = 1
-ABI_MIN = 10600
+ABI_MIN = 11100
 
 FLUID, BOUNDARY = 0, 1
 FIELDS = {"position": 0, "velocity": 1, "density": 2, "pressure": 3,
@@ -174,6 +175,10 @@ def _declare(lib):
                                                 c.POINTER(c.c_double)]),
         "sph_world_body_moves": (c.c_int32, [W, c.c_int32,
                                              c.POINTER(c.c_int32)]),
+        "sph_world_body_displacement": (c.c_int32, [W, c.c_int32,
+                                                    c.POINTER(c.c_double)]),
+        "sph_world_body_mass": (c.c_int32, [W, c.c_int32,
+                                            c.POINTER(c.c_double)]),
     }
     for name, (res, args) in sigs.items():
         f = getattr(lib, name)
@@ -417,7 +422,7 @@ class World:
         """A body's velocity now [m/s], shape (3,): a moving obstacle's
         obstacle.velocity from its obstacle.move_from to its
         obstacle.move_until, plus its oscillation's (obstacle.amplitude,
-        obstacle.period) from move_from on; else 0."""
+        obstacle.period) from move_from on; a floating one's; else 0."""
         u = (ctypes.c_double * 3)()
         self._check(self._lib.sph_world_body_velocity(self._handle(), body,
                                                       u))
@@ -425,11 +430,30 @@ class World:
 
     def body_moves(self, body: int) -> bool:
         """Whether a body moves now or will later (a translation not yet
-        over, also before its obstacle.move_from; an oscillation)."""
+        over, also before its obstacle.move_from; an oscillation; a
+        floating obstacle)."""
         moves = ctypes.c_int32()
         self._check(self._lib.sph_world_body_moves(self._handle(), body,
                                                    ctypes.byref(moves)))
         return bool(moves.value)
+
+    def body_displacement(self, body: int) -> np.ndarray:
+        """A body's displacement from where the scene puts it [m], shape
+        (3,): a prescribed obstacle's translation plus oscillation, a
+        floating one's (obstacle.density) where gravity and the fluid have
+        moved it; 0 for the container."""
+        d = (ctypes.c_double * 3)()
+        self._check(self._lib.sph_world_body_displacement(self._handle(),
+                                                          body, d))
+        return np.array(d[:], dtype=np.float64)
+
+    def body_mass(self, body: int) -> float:
+        """A floating obstacle's mass [kg; kg/m in 2-D], obstacle.density
+        times its box's volume; 0 for the container and other obstacles."""
+        m = ctypes.c_double()
+        self._check(self._lib.sph_world_body_mass(self._handle(), body,
+                                                  ctypes.byref(m)))
+        return m.value
 
     def stats(self) -> Stats:
         s = Stats()

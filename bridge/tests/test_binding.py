@@ -281,3 +281,28 @@ def test_body_forces_match_cli_columns(cli, tmp_path):
         assert abs(t[2] - np.cross(q, f)[2]) <= 0.17 * np.linalg.norm(f)
         with pytest.raises(SphError, match="body 3 is not one of"):
             w.body_force(3)
+
+
+def test_floating_body(cli):
+    """body_mass and body_displacement of scenes/floating_box_2d.ini's box:
+    500 kg/m^3 x 0.1 m x 0.06 m = 3 kg/m. The water starts at rest
+    density, without pressure, so box and water first sink together; by
+    t = 0.3 s the water's pressure has turned the box, which then rises
+    (measured: 12 mm down, at 0.06 m/s up). Its velocity is the
+    displacement's rate; the container has no mass."""
+    scene = cli.parent / "scenes" / "floating_box_2d.ini"
+    with World(scene) as w:
+        assert w.body_mass(1) == pytest.approx(3.0, rel=1e-14)
+        assert w.body_mass(0) == 0.0 and w.body_moves(1)
+        assert np.all(w.body_displacement(1) == 0)
+        w.run_until(0.3)
+        d0, u = w.body_displacement(1), w.body_velocity(1)
+        assert u[1] > 0.01 and -0.02 < d0[1] < -0.005 and d0[2] == 0
+        # symplectic Euler: the next step moves it by dt times its new
+        # velocity
+        w.step(1)
+        dt = w.stats().dt
+        d1, u1 = w.body_displacement(1), w.body_velocity(1)
+        np.testing.assert_allclose(d1 - d0, dt * u1, rtol=1e-12, atol=1e-18)
+        with pytest.raises(SphError, match="body 2 is not one of"):
+            w.body_mass(2)

@@ -12,7 +12,15 @@ static int checked(stats_csv *c, int ok)
     return ok;
 }
 
-int stats_csv_open(stats_csv *c, const char *dir, const sph_world *w)
+/* Whether obstacle k floats: its displacement and velocity get
+** columns. */
+static int floats(sph_world *w, int32_t k)
+{
+    double m = 0.0;
+    return sph_world_body_mass(w, k, &m) == SPH_OK && m > 0.0;
+}
+
+int stats_csv_open(stats_csv *c, const char *dir, sph_world *w)
 {
     int32_t k;
     char path[1100];
@@ -35,6 +43,13 @@ int stats_csv_open(stats_csv *c, const char *dir, const sph_world *w)
                      "obstacle_%d_force_z,obstacle_%d_torque_x,"
                      "obstacle_%d_torque_y,obstacle_%d_torque_z",
                 k, k, k, k, k, k);
+    for (k = 1; k <= c->obstacles; k++)
+        if (floats(w, k))
+            fprintf(out, ",obstacle_%d_displacement_x,"
+                         "obstacle_%d_displacement_y,"
+                         "obstacle_%d_displacement_z,obstacle_%d_velocity_x,"
+                         "obstacle_%d_velocity_y,obstacle_%d_velocity_z",
+                    k, k, k, k, k, k);
     fputc('\n', out);
     return checked(c, !ferror(out));
 }
@@ -62,6 +77,16 @@ int stats_csv_row(stats_csv *c, sph_world *w)
             return 0;
         fprintf(out, ",%.12g,%.12g,%.12g,%.12g,%.12g,%.12g", f[0], f[1],
                 f[2], t[0], t[1], t[2]);
+    }
+    for (k = 1; k <= c->obstacles; k++) {
+        double d[3], u[3];
+        if (!floats(w, k))
+            continue;
+        if (sph_world_body_displacement(w, k, d) != SPH_OK ||
+            sph_world_body_velocity(w, k, u) != SPH_OK)
+            return 0;
+        fprintf(out, ",%.12g,%.12g,%.12g,%.12g,%.12g,%.12g", d[0], d[1],
+                d[2], u[0], u[1], u[2]);
     }
     fputc('\n', out);
     return checked(c, !ferror(out));

@@ -19,9 +19,10 @@ typedef struct stats_csv {
 
 /* Creates dir/stats.csv.part with the header row, which ends with the
 ** force on each of w's obstacles and its torque about the origin
-** (sph_world_body_force, in the state of the row's time); 0 on
-** failure. */
-int stats_csv_open(stats_csv *c, const char *dir, const sph_world *w);
+** (sph_world_body_force, in the state of the row's time), then the
+** displacement and velocity of each floating one (obstacle.density);
+** 0 on failure. */
+int stats_csv_open(stats_csv *c, const char *dir, sph_world *w);
 /* Appends the world's current statistics; 0 on a write error. */
 int stats_csv_row(stats_csv *c, sph_world *w);
 /* Closes and renames to stats.csv; 0 on failure, when stats.csv.part
