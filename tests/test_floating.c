@@ -237,7 +237,8 @@ static void test_archimedes(void **state)
     sph_world_destroy(w);
 }
 
-/* The same bits on 1 and 2 threads, and after a checkpoint. */
+/* The same bits on 1 and 2 threads, and after a checkpoint; a
+** checkpoint of another density refused. */
 static void test_threads_and_checkpoint(void **state)
 {
     const char *sets[] = {"simulation.spacing=0.01"};
@@ -265,6 +266,16 @@ static void test_threads_and_checkpoint(void **state)
     assert_true(state_hash(a) == state_hash(b));
     sph_world_destroy(a);
     sph_world_destroy(b);
+    /* a box of another density is another scene: refused, as another
+       motion is */
+    {
+        const char *other[] = {"simulation.spacing=0.01",
+                               "obstacle.density=600"};
+        b = make_world(FLOAT, other, 2, 1);
+        assert_int_equal(sph_world_restore(b, path), SPH_ERROR_VALUE);
+        assert_non_null(strstr(sph_world_errmsg(b), "walls or obstacles"));
+        sph_world_destroy(b);
+    }
     remove(path);
 }
 
