@@ -562,7 +562,8 @@ static void test_cli_obstacle_forces(void **state)
 
 /* A floating obstacle's stats.csv columns, after the forces: its
 ** displacement and velocity, the library's in the state of the row's
-** step (floating_box_2d.ini, 500 steps, 0.07 s: rising). */
+** step (floating_box_2d.ini, 500 steps, 0.07 s in: the box sinks with
+** the water, which starts without pressure). */
 static void test_cli_floating_columns(void **state)
 {
     char *csv = stats_of("scenes/floating_box_2d.ini", 500, "floating");
