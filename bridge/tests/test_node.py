@@ -385,9 +385,13 @@ def test_dynamic_walls_boundary_follows(bridge, hydro, tmp_path):
                               _qos(reliable=True, latched=True))
     assert spin_until(ex, lambda: len(walls) >= 3)  # static walls: one
     assert node.core.boundary_live
-    stamps = {(c.header.stamp.sec, c.header.stamp.nanosec) for c in clouds}
-    assert all((b.header.stamp.sec, b.header.stamp.nanosec) in stamps
-               for b in walls)
+    # each topic keeps its own order, not the two together: a boundary
+    # may arrive before the cloud of its state (a fresh clone's run once
+    # checked too early), so wait for the first three walls' clouds
+    first = {(b.header.stamp.sec, b.header.stamp.nanosec)
+             for b in walls[:3]}
+    assert spin_until(ex, lambda: first <= {
+        (c.header.stamp.sec, c.header.stamp.nanosec) for c in clouds})
     pts = np.frombuffer(bytes(walls[-1].data), dtype=POINT_DTYPE)
     assert len(pts) == node.core.world.boundary_count
     assert pts["pressure"].max() > 0        # pressed by the fluid
@@ -407,10 +411,12 @@ def test_obstacle_wrench(bridge, slab_tank):
     probe.create_subscription(WrenchStamped, "/sph/obstacle_1/wrench",
                               wrenches.append, _qos(reliable=True, depth=100))
     assert spin_until(ex, lambda: len(wrenches) >= 10)
-    stamps = {(c.header.stamp.sec, c.header.stamp.nanosec) for c in clouds}
-    last = wrenches[-1]
+    last = wrenches[9]
     assert last.header.frame_id == "sph"
-    assert (last.header.stamp.sec, last.header.stamp.nanosec) in stamps
+    # its cloud may come after it (each topic keeps its own order only)
+    stamp = (last.header.stamp.sec, last.header.stamp.nanosec)
+    assert spin_until(ex, lambda: stamp in {
+        (c.header.stamp.sec, c.header.stamp.nanosec) for c in clouds})
     f, t = last.wrench.force, last.wrench.torque
     assert f.y < 0 and f.z == 0 and t.x == 0 and t.y == 0
     assert abs(t.z - 0.15 * f.y) <= 0.12 * np.hypot(f.x, f.y)
