@@ -8,6 +8,8 @@
 #include "boundary.h"
 #include "wcsph.h"
 
+#include <math.h>
+
 int32_t sph_world_body_count(const sph_world *w)
 {
     return w && (w->status == SPH_OK || w->status == SPH_ERROR_UNSTABLE)
@@ -87,5 +89,36 @@ int32_t sph_world_body_mass(sph_world *w, int32_t body, double *mass)
     if (rc != SPH_OK)
         return rc;
     *mass = w->floats ? w->floats[body].mass : 0.0;
+    return SPH_OK;
+}
+
+int32_t sph_world_body_box(sph_world *w, int32_t body, double lo[3],
+                           double hi[3])
+{
+    const sph_scene *s;
+    double d[3] = {0.0, 0.0, 0.0};
+    int32_t rc = check_body(w, body, lo, "sph_world_body_box", "lo"), a;
+    if (rc == SPH_OK && !hi)
+        rc = check_body(w, body, hi, "sph_world_body_box", "hi");
+    if (rc != SPH_OK)
+        return rc;
+    s = &w->scene;
+    if (body > 0)
+        sph__body_displacement(w, body, w->time, d);
+    for (a = 0; a < 3; a++) {
+        const double *min = body > 0 ? s->obstacles[body - 1].min
+                                     : s->container_min;
+        const double *max = body > 0 ? s->obstacles[body - 1].max
+                                     : s->container_max;
+        lo[a] = a < w->p.dim ? min[a] + d[a] : 0.0;
+        hi[a] = a < w->p.dim ? max[a] + d[a] : 0.0;
+        if (a < w->p.dim && w->p.periodic[a]) { /* centre into [lo, hi) */
+            double len = w->p.hi[a] - w->p.lo[a];
+            double shift = len * floor((0.5 * (lo[a] + hi[a]) - w->p.lo[a]) /
+                                       len);
+            lo[a] -= shift;
+            hi[a] -= shift;
+        }
+    }
     return SPH_OK;
 }

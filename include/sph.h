@@ -50,9 +50,9 @@ extern "C" {
 #endif
 
 #define SPH_VERSION_MAJOR 1
-#define SPH_VERSION_MINOR 11
+#define SPH_VERSION_MINOR 12
 #define SPH_VERSION_PATCH 0
-#define SPH_VERSION_STRING "1.11.0"
+#define SPH_VERSION_STRING "1.12.0"
 /* MAJOR * 10000 + MINOR * 100 + PATCH; compare with sph_version(). */
 #define SPH_VERSION_NUMBER \
     (SPH_VERSION_MAJOR * 10000 + SPH_VERSION_MINOR * 100 + SPH_VERSION_PATCH)
@@ -306,6 +306,18 @@ SPH_API int32_t sph_world_body_displacement(sph_world *w, int32_t body,
 */
 SPH_API int32_t sph_world_body_mass(sph_world *w, int32_t body,
                                     double *mass);
+/*
+** The box a body fills now [m] (since 1.12.0): an obstacle's obstacle.min
+** and obstacle.max moved by its displacement (sph_world_body_displacement);
+** on a periodic axis moved further by whole periods so that its centre
+** lies in [container.min, container.max), where the box may straddle the
+** seam as its particles do. The container's is container.min and
+** container.max, the inside of its walls. lo[2] = hi[2] = 0 in 2-D. Its
+** centre (lo + hi) / 2 is where an output places the body, e.g. as a pose.
+** SPH_ERROR_ARGUMENT for a body out of range or lo or hi NULL.
+*/
+SPH_API int32_t sph_world_body_box(sph_world *w, int32_t body, double lo[3],
+                                   double hi[3]);
 
 /* Wall-clock time spent per phase since creation (not simulated data: it
 ** differs from run to run). */

@@ -4,7 +4,8 @@
 ** obstacle.period, obstacle.ramp): the scene's checks (also a fixed step
 ** that a body would cross too far), the prescribed path and velocity (a
 ** translation, one with an oscillation after a rest, one with a ramped
-** oscillation), Galilean invariance of the wall friction (2-D and 3-D),
+** oscillation), the box a body fills (sph_world_body_box, also across a
+** periodic seam), Galilean invariance of the wall friction (2-D and 3-D),
 ** the
 ** fluid a plunger displaces (level and lift by hand; a 3-D plunger with
 ** each solver), and bit-identical results for any thread count. Couette flow under a moving lid is validation case 3
@@ -167,6 +168,69 @@ static void test_path(void **state)
     }
     assert_true(checks > 5 && moved > 0);
     free(x0);
+    sph_world_destroy(w);
+}
+
+/* The box each body fills (sph_world_body_box) against the scene's by
+** hand: the container's inside, and the plunger's [0.08, 0.12] x [0.12,
+** 0.22] at t = 0, 0.2 m/s x 0.3 s = 0.06 m lower once it has stopped.
+** On a periodic x axis a box carried past the seam comes back by the
+** period: [0.15, 0.19] moved 0.2 m/s x 0.3 s = 0.06 m is [0.21, 0.25],
+** its centre 0.23 beyond the container's 0.2, so [0.01, 0.05]; its
+** particles wrap there too. */
+static void check_box(sph_world *w, int32_t body, const double lo[3],
+                      const double hi[3])
+{
+    double l[3], h[3];
+    int a;
+    assert_int_equal(sph_world_body_box(w, body, l, h), SPH_OK);
+    for (a = 0; a < 3; a++) {
+        assert_near(l[a], lo[a], 1e-15);
+        assert_near(h[a], hi[a], 1e-15);
+    }
+}
+
+static void test_box(void **state)
+{
+    static const double c_lo[3] = {0, 0, 0}, c_hi[3] = {0.2, 0.25, 0};
+    static const double lo0[3] = {0.08, 0.12, 0}, hi0[3] = {0.12, 0.22, 0};
+    static const double lo1[3] = {0.08, 0.06, 0}, hi1[3] = {0.12, 0.16, 0};
+    static const double w_lo[3] = {0.01, 0.12, 0}, w_hi[3] = {0.05, 0.22, 0};
+    char text[1024];
+    sph_world *w = make_world(PLUNGER, NULL, 0, 2);
+    double l[3], h[3], *x;
+    int64_t i, nb;
+    (void)state;
+    check_box(w, 0, c_lo, c_hi);
+    check_box(w, 1, lo0, hi0);
+    assert_int_equal(sph_world_body_box(w, 2, l, h), SPH_ERROR_ARGUMENT);
+    assert_int_equal(sph_world_body_box(w, 1, NULL, h), SPH_ERROR_ARGUMENT);
+    assert_int_equal(sph_world_body_box(w, 1, l, NULL), SPH_ERROR_ARGUMENT);
+    assert_non_null(strstr(sph_world_errmsg(w), "sph_world_body_box: hi"));
+    while (sph_world_time(w) < 0.35)
+        assert_int_equal(sph_world_step(w), SPH_OK);
+    check_box(w, 1, lo1, hi1);
+    check_box(w, 0, c_lo, c_hi);
+    sph_world_destroy(w);
+
+    /* the plunger as a conveyed block on a periodic x axis */
+    snprintf(text, sizeof text, "%.*speriodic = x\n%.*s",
+             (int)(strstr(PLUNGER, "[fluid_block]") - PLUNGER), PLUNGER,
+             (int)(strstr(PLUNGER, "[obstacle]") -
+                   strstr(PLUNGER, "[fluid_block]")),
+             strstr(PLUNGER, "[fluid_block]"));
+    strcat(text, "[obstacle]\nmin = 0.15 0.12\nmax = 0.19 0.22\n"
+                 "velocity = 0.2 0\nmove_until = 0.3\n");
+    w = make_world(text, NULL, 0, 2);
+    while (sph_world_time(w) < 0.35)
+        assert_int_equal(sph_world_step(w), SPH_OK);
+    check_box(w, 1, w_lo, w_hi);
+    nb = sph_world_count(w, SPH_BOUNDARY);
+    x = read_field(w, SPH_BOUNDARY, SPH_FIELD_POSITION);
+    for (i = 0; i < nb; i++) /* the block's particles: where the box is */
+        if (x[3 * i + 1] > 0.1 && x[3 * i + 1] < 0.24)
+            assert_true(x[3 * i] > 0.0099 && x[3 * i] < 0.0501);
+    free(x);
     sph_world_destroy(w);
 }
 
@@ -475,6 +539,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_scene_checks),
         cmocka_unit_test(test_path),
+        cmocka_unit_test(test_box),
         cmocka_unit_test(test_oscillation),
         cmocka_unit_test(test_ramp),
         cmocka_unit_test(test_galilean),

@@ -20,13 +20,14 @@ import threading
 
 import numpy as np
 
-#: The ABI this binding was written for: major version 1, at least 1.11.0
+#: The ABI this binding was written for: major version 1, at least 1.12.0
 #: (sph_world_read_f32; the solver figures at the end of sph_stats;
 #: sph_world_save and sph_world_restore; sph_world_body_force;
 #: sph_world_body_velocity; sph_world_body_moves; since 1.11.0
-#: sph_world_body_displacement and sph_world_body_mass).
+#: sph_world_body_displacement and sph_world_body_mass; since 1.12.0
+#: sph_world_body_box).
 ABI_MAJOR = 1
-ABI_MIN = 11100
+ABI_MIN = 11200
 
 FLUID, BOUNDARY = 0, 1
 FIELDS = {"position": 0, "velocity": 1, "density": 2, "pressure": 3,
@@ -179,6 +180,9 @@ def _declare(lib):
                                                     c.POINTER(c.c_double)]),
         "sph_world_body_mass": (c.c_int32, [W, c.c_int32,
                                             c.POINTER(c.c_double)]),
+        "sph_world_body_box": (c.c_int32, [W, c.c_int32,
+                                           c.POINTER(c.c_double),
+                                           c.POINTER(c.c_double)]),
     }
     for name, (res, args) in sigs.items():
         f = getattr(lib, name)
@@ -454,6 +458,24 @@ class World:
         self._check(self._lib.sph_world_body_mass(self._handle(), body,
                                                   ctypes.byref(m)))
         return m.value
+
+    def body_box(self, body: int) -> tuple[np.ndarray, np.ndarray]:
+        """The box a body fills now [m], (lo, hi) each of shape (3,): an
+        obstacle's obstacle.min and obstacle.max moved by its displacement
+        (on a periodic axis by whole periods more, its centre inside the
+        container), the container's inside for body 0; z = 0 in 2-D."""
+        lo = (ctypes.c_double * 3)()
+        hi = (ctypes.c_double * 3)()
+        self._check(self._lib.sph_world_body_box(self._handle(), body, lo,
+                                                 hi))
+        return (np.array(lo[:], dtype=np.float64),
+                np.array(hi[:], dtype=np.float64))
+
+    def body_position(self, body: int) -> np.ndarray:
+        """The centre of body_box [m], shape (3,): where an output places
+        the body (its pose, sph_bridge.pose)."""
+        lo, hi = self.body_box(body)
+        return 0.5 * (lo + hi)
 
     def stats(self) -> Stats:
         s = Stats()

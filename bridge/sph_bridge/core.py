@@ -26,6 +26,7 @@ import numpy as np
 
 from .binding import BOUNDARY, SphError, World
 from .pointcloud import CloudPacker, MessageFamily, make_cloud, point_fields
+from .pose import make_pose
 from .wrench import make_wrench
 
 RELIABILITIES = ("reliable", "best_effort")
@@ -40,6 +41,8 @@ class BridgeParams:
     boundary_topic: str = "sph/boundary"
     # the obstacles' WrenchStamped, K = 1, 2, ... (wrench.py)
     wrench_topic: str = "sph/obstacle_{k}/wrench"
+    # and their PoseStamped (pose.py)
+    pose_topic: str = "sph/obstacle_{k}/pose"
     frame_id: str = "sph"
     publish_rate: float = 30.0        # Hz
     steps_per_publish: int = 10       # steps a tick when realtime_factor = 0
@@ -107,8 +110,9 @@ def _wall_ns() -> int:
 
 class BridgeCore:
     """Owns the world; publish_cloud(msg) and publish_boundary(msg) are the
-    node's publishers, and publish_wrench(k, msg), if given, obstacle k's
-    (1 .. obstacles) with each cloud, of the same state and stamp;
+    node's publishers, and publish_wrench(k, msg) and publish_pose(k,
+    msg), if given, obstacle k's (1 .. obstacles) with each cloud, of the
+    same state and stamp;
     clock() gives the stamp in ns (the node's clock).
     With publish_clock the stamps are the simulation's time instead, and
     each tick first hands that time in ns to publish_time (the node's
@@ -123,20 +127,23 @@ class BridgeCore:
                  publish_cloud: Callable, publish_boundary: Callable,
                  clock: Callable[[], int] = _wall_ns, overrides=(),
                  publish_time: Callable[[int], None] | None = None,
-                 publish_wrench: Callable[[int, object], None] | None = None):
+                 publish_wrench: Callable[[int, object], None] | None = None,
+                 publish_pose: Callable[[int, object], None] | None = None):
         params.validate()
         self.params = params
         self.family = family
         self.publish_cloud = publish_cloud
         self.publish_boundary = publish_boundary
         self.publish_wrench = publish_wrench
+        self.publish_pose = publish_pose
         self.clock = clock
         self.publish_time = publish_time
         self.overrides = list(overrides)
         self._fields = point_fields(family)
         self._lock = threading.Lock()       # guards the world
         self._latest_lock = threading.Lock()
-        self._latest = None  # (sim time, step, fluid, walls, wrenches)
+        # (sim time, step, fluid, walls, wrenches, positions)
+        self._latest = None
         self._packer = CloudPacker()
         self._worker = None
         self._stop = threading.Event()
@@ -181,9 +188,12 @@ class BridgeCore:
         wrenches = [self.world.body_wrench(k)
                     for k in range(1, self.obstacles + 1)] \
             if self.publish_wrench is not None else []
+        positions = [self.world.body_position(k)
+                     for k in range(1, self.obstacles + 1)] \
+            if self.publish_pose is not None else []
         with self._latest_lock:
             self._latest = (self.world.time, self.world.step_count, data,
-                            walls, wrenches)
+                            walls, wrenches, positions)
 
     @property
     def obstacles(self) -> int:
@@ -252,6 +262,9 @@ class BridgeCore:
             for k, (force, torque) in enumerate(latest[4], 1):
                 self.publish_wrench(k, make_wrench(
                     self.family, force, torque, stamp, self.params.frame_id))
+            for k, position in enumerate(latest[5], 1):
+                self.publish_pose(k, make_pose(
+                    self.family, position, stamp, self.params.frame_id))
             if latest[3] is not None and latest[1] != self._boundary_step:
                 # a live boundary: this state's, with the same stamp
                 self.publish_boundary(make_cloud(

@@ -19,7 +19,8 @@ obstacle with each cloud,
 at its stamp. A scene's obstacles get geometry_msgs/WrenchStamped on
 rt/sph/obstacle_K/wrench with each cloud, at its stamp (the fluid's force
 on obstacle K and its torque about the frame's origin, as the node
-publishes them).
+publishes them), and geometry_msgs/PoseStamped on rt/sph/obstacle_K/pose
+(the centre of its box, not turned: pose.py).
 
 The data field is declared sequence<uint8>, as ROS's uint8[] is, so the
 type description matches; Cyclone's Python serialiser would write such a
@@ -97,6 +98,34 @@ class WrenchStamped_(IdlStruct,
     wrench: Wrench_ = field(default_factory=Wrench_)
 
 
+@dataclass
+class Point_(IdlStruct, typename="geometry_msgs::msg::dds_::Point_"):
+    x: float = 0.0
+    y: float = 0.0
+    z: float = 0.0
+
+
+@dataclass
+class Quaternion_(IdlStruct, typename="geometry_msgs::msg::dds_::Quaternion_"):
+    x: float = 0.0
+    y: float = 0.0
+    z: float = 0.0
+    w: float = 1.0
+
+
+@dataclass
+class Pose_(IdlStruct, typename="geometry_msgs::msg::dds_::Pose_"):
+    position: Point_ = field(default_factory=Point_)
+    orientation: Quaternion_ = field(default_factory=Quaternion_)
+
+
+@dataclass
+class PoseStamped_(IdlStruct,
+                   typename="geometry_msgs::msg::dds_::PoseStamped_"):
+    header: Header_ = field(default_factory=Header_)
+    pose: Pose_ = field(default_factory=Pose_)
+
+
 def _bulk_data_field() -> None:
     """Serialises PointCloud2_.data as one block (see the module's doc)."""
     from cyclonedds.idl._machinery import BytesMachine
@@ -129,6 +158,14 @@ def wrench_sample(force, torque, stamp_ns: int,
                                          torque=vec(torque)))
 
 
+def pose_sample(position, stamp_ns: int, frame_id: str) -> PoseStamped_:
+    """An obstacle's pose at position, the identity orientation."""
+    return PoseStamped_(header=_header(stamp_ns, frame_id),
+                        pose=Pose_(position=Point_(x=float(position[0]),
+                                                   y=float(position[1]),
+                                                   z=float(position[2]))))
+
+
 def cloud_sample(data, stamp_ns: int, frame_id: str) -> PointCloud2_:
     n = len(data) // POINT_STEP
     return PointCloud2_(
@@ -141,8 +178,8 @@ def cloud_sample(data, stamp_ns: int, frame_id: str) -> PointCloud2_:
 
 
 class DdsPublisher:
-    """A DDS writer of PointCloud2 (or, with msgtype=WrenchStamped_, of
-    wrenches) on a ROS topic, keep-last `depth` (1: a late reader gets
+    """A DDS writer of PointCloud2 (or, with msgtype=WrenchStamped_ or
+    PoseStamped_, of wrenches or poses) on a ROS topic, keep-last `depth` (1: a late reader gets
     the newest cloud; a reliable writer keeps the last `depth` clouds
     for resending lost fragments)."""
 
@@ -170,18 +207,23 @@ class DdsPublisher:
                        frame_id: str = "sph") -> None:
         self.writer.write(wrench_sample(force, torque, stamp_ns, frame_id))
 
+    def publish_pose(self, position, stamp_ns: int,
+                     frame_id: str = "sph") -> None:
+        self.writer.write(pose_sample(position, stamp_ns, frame_id))
+
     def matched(self) -> int:
         return self.writer.get_matched_subscriptions().__len__()
 
 
 def run(world, pub, boundary_pub, rate: float, steps_per_publish: int,
         count: int = 0, frame_id: str = "sph", clock=time.time_ns,
-        wrench_pubs=()) -> int:
+        wrench_pubs=(), pose_pubs=()) -> int:
     """Publishes a cloud of world on pub every 1/rate s, stepping
     steps_per_publish steps between clouds, until count clouds (0: no
     end) or Ctrl-C; the boundary on boundary_pub once, or with each cloud
-    for dynamic walls or moving obstacles; obstacle K's wrench on wrench_pubs[K - 1] with
-    each cloud. Returns the clouds sent."""
+    for dynamic walls or moving obstacles; obstacle K's wrench on
+    wrench_pubs[K - 1] and its pose on pose_pubs[K - 1] with each cloud.
+    Returns the clouds sent."""
     live = world.boundary_live
     packer = CloudPacker()
     sent, period = 0, 1.0 / rate
@@ -195,6 +237,8 @@ def run(world, pub, boundary_pub, rate: float, steps_per_publish: int,
             pub.publish(packer.from_world(world), stamp, frame_id)
             for k, wpub in enumerate(wrench_pubs, 1):
                 wpub.publish_wrench(*world.body_wrench(k), stamp, frame_id)
+            for k, ppub in enumerate(pose_pubs, 1):
+                ppub.publish_pose(world.body_position(k), stamp, frame_id)
             sent += 1
             world.step(steps_per_publish)
             time.sleep(max(0.0, period - (time.monotonic() - t0)))
@@ -243,12 +287,17 @@ def main(argv=None) -> int:
                                 participant=pub.participant,
                                 msgtype=WrenchStamped_)
                    for k in range(1, w.body_count)]
+    pose_pubs = [DdsPublisher(f"/sph/obstacle_{k}/pose",
+                              reliable=not a.best_effort,
+                              participant=pub.participant,
+                              msgtype=PoseStamped_)
+                 for k in range(1, w.body_count)]
     deadline = time.monotonic() + a.wait_subscriber
     while a.wait_subscriber and pub.matched() == 0 and \
             time.monotonic() < deadline:
         time.sleep(0.05)
     sent = run(w, pub, boundary_pub, a.rate, a.steps_per_publish, a.count,
-               a.frame_id, wrench_pubs=wrench_pubs)
+               a.frame_id, wrench_pubs=wrench_pubs, pose_pubs=pose_pubs)
     print(f"dds: {sent} clouds on {ros_topic(a.topic)}, the boundary on "
           f"{ros_topic(a.boundary_topic)}", file=sys.stderr)
     return 0

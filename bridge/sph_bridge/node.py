@@ -18,7 +18,9 @@ subscribers get it: once per world, or with dynamic walls
 (obstacle.velocity, obstacle.amplitude) with each new state, stamped as its
 fluid cloud. A scene's obstacles get the fluid's force and torque on them
 with each cloud (geometry_msgs/WrenchStamped on sph/obstacle_K/wrench,
-K = 1, 2, ..., about the frame's origin; the cloud's QoS). Services: ~/reset (std_srvs/Trigger: back to the start
+K = 1, 2, ..., about the frame's origin; the cloud's QoS), and where they
+are (geometry_msgs/PoseStamped on sph/obstacle_K/pose: the centre of the
+box, which moves with a prescribed or floating obstacle; not turned). Services: ~/reset (std_srvs/Trigger: back to the start
 state), ~/pause (std_srvs/SetBool) and ~/save (std_srvs/Trigger: the
 state to the checkpoint file).
 
@@ -61,7 +63,7 @@ def _make_node():
                            ReliabilityPolicy)
     from builtin_interfaces.msg import Time
     from rosgraph_msgs.msg import Clock
-    from geometry_msgs.msg import WrenchStamped
+    from geometry_msgs.msg import PoseStamped, WrenchStamped
     from sensor_msgs.msg import PointCloud2
     from std_srvs.srv import SetBool, Trigger
 
@@ -72,7 +74,8 @@ def _make_node():
             # BridgeParams.from_values converts it or names the key
             d = BridgeParams()
             names = [f.name for f in dataclasses.fields(d)
-                     if f.name not in ("boundary_topic", "wrench_topic")]
+                     if f.name not in ("boundary_topic", "wrench_topic",
+                                       "pose_topic")]
             for name in names:
                 self.declare_parameter(name, getattr(d, name),
                                        ParameterDescriptor(
@@ -102,15 +105,21 @@ def _make_node():
                         history=HistoryPolicy.KEEP_LAST, depth=1,
                         reliability=ReliabilityPolicy.RELIABLE))
             self.wrench_pubs = []  # filled once the world is made
+            self.pose_pubs = []
             self.core = BridgeCore(
                 params, rclpy_family(), self.cloud_pub.publish,
                 self.boundary_pub.publish,
                 clock=lambda: self.get_clock().now().nanoseconds,
                 publish_time=self._publish_time,
-                publish_wrench=self._publish_wrench)
+                publish_wrench=self._publish_wrench,
+                publish_pose=self._publish_pose)
             self.wrench_pubs = [
                 self.create_publisher(WrenchStamped,
                                       params.wrench_topic.format(k=k), qos)
+                for k in range(1, self.core.obstacles + 1)]
+            self.pose_pubs = [
+                self.create_publisher(PoseStamped,
+                                      params.pose_topic.format(k=k), qos)
                 for k in range(1, self.core.obstacles + 1)]
             self.create_service(Trigger, "~/reset", self._reset)
             self.create_service(SetBool, "~/pause", self._pause)
@@ -143,6 +152,9 @@ def _make_node():
 
         def _publish_wrench(self, k, msg):
             self.wrench_pubs[k - 1].publish(msg)
+
+        def _publish_pose(self, k, msg):
+            self.pose_pubs[k - 1].publish(msg)
 
         def _publish_time(self, ns):
             self.clock_pub.publish(Clock(clock=Time(

@@ -47,6 +47,11 @@ class MessageFamily:
     WrenchStamped: Any = None
     Wrench: Any = None
     Vector3: Any = None
+    # and where they are (pose.py)
+    PoseStamped: Any = None
+    Pose: Any = None
+    Point: Any = None
+    Quaternion: Any = None
 
 
 def rosbags_family(typestore=None) -> MessageFamily:
@@ -62,7 +67,11 @@ def rosbags_family(typestore=None) -> MessageFamily:
                          lambda u8: u8, lambda u8: u8.copy(),
                          t["geometry_msgs/msg/WrenchStamped"],
                          t["geometry_msgs/msg/Wrench"],
-                         t["geometry_msgs/msg/Vector3"])
+                         t["geometry_msgs/msg/Vector3"],
+                         t["geometry_msgs/msg/PoseStamped"],
+                         t["geometry_msgs/msg/Pose"],
+                         t["geometry_msgs/msg/Point"],
+                         t["geometry_msgs/msg/Quaternion"])
 
 
 def rclpy_family() -> MessageFamily:
@@ -74,7 +83,8 @@ def rclpy_family() -> MessageFamily:
     snapshot as a message takes 10.9 ms this way and 38.6 ms through the
     constructor (make bench-bridge, tests/bench/12-bridge-rclpy.csv)."""
     from builtin_interfaces.msg import Time
-    from geometry_msgs.msg import Vector3, Wrench, WrenchStamped
+    from geometry_msgs.msg import (Point, Pose, PoseStamped, Quaternion,
+                                   Vector3, Wrench, WrenchStamped)
     from sensor_msgs.msg import PointCloud2, PointField
     from std_msgs.msg import Header
 
@@ -91,7 +101,8 @@ def rclpy_family() -> MessageFamily:
         msg.data = data  # checked and kept, not copied
         return msg
     return MessageFamily(cloud, PointField, Header, Time, data, own,
-                         WrenchStamped, Wrench, Vector3)
+                         WrenchStamped, Wrench, Vector3, PoseStamped, Pose,
+                         Point, Quaternion)
 
 
 def point_fields(family: MessageFamily) -> list:

@@ -7,7 +7,8 @@ pressure change) or a moving obstacle with each cloud, at the same
 timestamp. A scene's
 obstacles get geometry_msgs/WrenchStamped on /sph/obstacle_K/wrench with
 each cloud (the fluid's force on obstacle K and its torque about the
-frame's origin, as the node publishes them).
+frame's origin, as the node publishes them), and geometry_msgs/PoseStamped
+on /sph/obstacle_K/pose (the centre of its box, not turned: pose.py).
 
     python -m sph_bridge.record SCENE.ini BAG_DIR [--steps N | --end-time T]
         [--every K] [--set section.key=value ...] [--frame-id sph]
@@ -35,10 +36,12 @@ import time
 from . import options
 from .binding import BOUNDARY, SphError, World
 from .pointcloud import CloudPacker, make_cloud, point_fields, rosbags_family
+from .pose import make_pose
 from .wrench import make_wrench
 
 MSGTYPE = "sensor_msgs/msg/PointCloud2"
 WRENCH = "geometry_msgs/msg/WrenchStamped"
+POSE = "geometry_msgs/msg/PoseStamped"
 
 
 def qos(transient_local: bool, reliable: bool = True):
@@ -79,6 +82,10 @@ class BagRecorder:
             f"/sph/obstacle_{k}/wrench", WRENCH, typestore=self.typestore,
             offered_qos_profiles=[qos(False)])
             for k in range(1, obstacles + 1)]
+        self.pconns = [self.writer.add_connection(
+            f"/sph/obstacle_{k}/pose", POSE, typestore=self.typestore,
+            offered_qos_profiles=[qos(False)])
+            for k in range(1, obstacles + 1)]
         self.packer = CloudPacker()
         self.count = 0
 
@@ -99,6 +106,11 @@ class BagRecorder:
                               self.frame_id)
             self.writer.write(conn, stamp,
                               self.typestore.serialize_cdr(msg, WRENCH))
+        for k, conn in enumerate(self.pconns if kind != BOUNDARY else [], 1):
+            msg = make_pose(self.family, world.body_position(k), stamp,
+                            self.frame_id)
+            self.writer.write(conn, stamp,
+                              self.typestore.serialize_cdr(msg, POSE))
 
     def close(self) -> None:
         self.writer.close()

@@ -25,6 +25,13 @@ def dam():
 
 
 @pytest.fixture
+def floating_box():
+    """scenes/floating_box_2d.ini: a box of [0.15, 0.25] x [0.13, 0.19]
+    floating in water."""
+    return ROOT / "scenes" / "floating_box_2d.ini"
+
+
+@pytest.fixture
 def cli():
     return ROOT / "sph"
 

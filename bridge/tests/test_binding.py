@@ -306,3 +306,17 @@ def test_floating_body(cli):
         np.testing.assert_allclose(d1 - d0, dt * u1, rtol=1e-12, atol=1e-18)
         with pytest.raises(SphError, match="body 2 is not one of"):
             w.body_mass(2)
+        # its box: the scene's [0.15, 0.25] x [0.13, 0.19] moved by d1,
+        # centred at (0.2, 0.16) + d1; the container's inside
+        lo, hi = w.body_box(1)
+        np.testing.assert_allclose(lo, [0.15 + d1[0], 0.13 + d1[1], 0],
+                                   rtol=0, atol=1e-15)
+        np.testing.assert_allclose(hi, [0.25 + d1[0], 0.19 + d1[1], 0],
+                                   rtol=0, atol=1e-15)
+        np.testing.assert_allclose(w.body_position(1),
+                                   [0.2 + d1[0], 0.16 + d1[1], 0],
+                                   rtol=0, atol=1e-15)
+        lo, hi = w.body_box(0)
+        assert list(lo) == [0, 0, 0] and list(hi) == [0.4, 0.3, 0]
+        with pytest.raises(SphError, match="sph_world_body_box: body 2"):
+            w.body_box(2)

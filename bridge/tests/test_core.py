@@ -299,6 +299,43 @@ def test_worker_when_steps_are_slow(dam):
     assert not core.threaded
 
 
+def test_obstacle_poses_with_each_cloud(floating_box):
+    """With publish_pose each tick sends the obstacle's PoseStamped of the
+    cloud's state and stamp: the centre of the scene's box, (0.2, 0.16),
+    moved by World.body_displacement, not turned (the identity
+    quaternion); the floating box sinks with the settling water at
+    first (test_binding.test_floating_body), so the poses go down.
+    Without the callback nothing is computed."""
+    sink, poses = Sink(), []
+    stamp = iter(range(10**9, 10**12, 10**6))
+    core = BridgeCore(BridgeParams(scene_file=str(floating_box), threads=1,
+                                   steps_per_publish=100, threaded="never",
+                                   publish_rate=1.0),
+                      rosbags_family(), sink.clouds.append,
+                      sink.boundaries.append, clock=lambda: next(stamp),
+                      publish_pose=lambda k, m: poses.append((k, m)))
+    for _ in range(4):
+        core.tick()
+        k, msg = poses[-1]
+        assert k == 1 and msg.header == sink.clouds[-1].header
+        d = core.world.body_displacement(1)
+        p, q = msg.pose.position, msg.pose.orientation
+        np.testing.assert_allclose([p.x, p.y, p.z],
+                                   [0.2 + d[0], 0.16 + d[1], 0.0],
+                                   rtol=0, atol=1e-15)
+        assert (q.x, q.y, q.z, q.w) == (0.0, 0.0, 0.0, 1.0)
+    assert len(poses) == 4 == len(sink.clouds)
+    ys = [m.pose.position.y for _, m in poses]
+    # each tick steps before it publishes: four places, all below the
+    # start (measured: 0.1591, 0.1588, 0.1591, 0.1578 m)
+    assert max(ys) < 0.16 and len(set(ys)) == 4
+    core.stop()
+    core, sink = make(floating_box, steps_per_publish=5, threaded="never")
+    core.tick()
+    assert core._latest[5] == [] and len(sink.clouds) == 1
+    core.stop()
+
+
 def test_error_keeps_last_state(hydro, tmp_path):
     """An unstable world stops stepping; the node reports the library's
     message and goes on publishing the last state; reset recovers."""

@@ -83,6 +83,9 @@ class _Sink:
         self.sent.append((np.array(force), np.array(torque), stamp_ns,
                           frame_id))
 
+    def publish_pose(self, position, stamp_ns, frame_id):
+        self.sent.append((np.array(position), stamp_ns, frame_id))
+
 
 def test_run_boundary_once_or_with_each_cloud(hydro):
     """run(): static walls' boundary goes once, before the first cloud;
@@ -202,6 +205,48 @@ def test_wrench_cdr_matches_ros():
         "geometry_msgs::msg::dds_::WrenchStamped_"
 
 
+def test_pose_cdr_matches_ros():
+    """The obstacle's PoseStamped_ serialises as rosbags' ROS 2 Jazzy
+    geometry_msgs/PoseStamped does, byte for byte (sph_bridge.pose's
+    message: the identity orientation)."""
+    from rosbags.typesys import Stores, get_typestore
+
+    from sph_bridge.pose import make_pose
+    ts = get_typestore(Stores.ROS2_JAZZY)
+    x = (0.2, 0.15625, -0.5)
+    ours = dds.pose_sample(x, 123_456_789_012, "sph").serialize()
+    ref = ts.serialize_cdr(make_pose(rosbags_family(ts), x, 123_456_789_012,
+                                     "sph"), "geometry_msgs/msg/PoseStamped")
+    assert ours == bytes(ref)
+    back = ts.deserialize_cdr(ours, "geometry_msgs/msg/PoseStamped")
+    p, q = back.pose.position, back.pose.orientation
+    assert (p.x, p.y, p.z) == x and (q.x, q.y, q.z, q.w) == (0, 0, 0, 1)
+    assert dds.PoseStamped_.__idl_typename__ == \
+        "geometry_msgs::msg::dds_::PoseStamped_"
+
+
+def test_run_pose_with_each_cloud(floating_box):
+    """run(): obstacle K's pose goes with each cloud, at its stamp: the
+    centre of the floating box, (0.2, 0.16) at the start, moved by
+    World.body_displacement of that state."""
+    clouds, walls, pose = _Sink(), _Sink(), _Sink()
+    stamps = iter(range(10**9, 10**10, 10**9))
+    with World(floating_box) as w:
+        sent = dds.run(w, clouds, walls, rate=1000.0, steps_per_publish=50,
+                       count=3, clock=lambda: next(stamps),
+                       pose_pubs=[pose])
+    assert sent == 3 and len(pose.sent) == 3
+    assert [s[1] for s in pose.sent] == [s for _, s, _ in clouds.sent]
+    with World(floating_box) as w:
+        for position, _, frame in pose.sent:
+            d = w.body_displacement(1)
+            assert frame == "sph"
+            np.testing.assert_allclose(position, [0.2 + d[0], 0.16 + d[1],
+                                                  0], rtol=0, atol=1e-15)
+            w.step(50)
+    assert pose.sent[0][0][1] == 0.16 > pose.sent[-1][0][1]  # it sinks first
+
+
 def test_run_wrench_with_each_cloud(slab_tank):
     """run(): obstacle K's wrench goes with each cloud, at its stamp,
     holding World.body_wrench of that state."""
@@ -223,9 +268,10 @@ def test_run_wrench_with_each_cloud(slab_tank):
 
 
 def test_main_makes_a_wrench_publisher_per_obstacle(slab_tank, monkeypatch):
-    """main(): one WrenchStamped_ writer per obstacle, on
-    /sph/obstacle_K/wrench in the cloud's participant, handed to run().
-    (Publishers and loop stand in.)"""
+    """main(): one WrenchStamped_ and one PoseStamped_ writer per
+    obstacle, on /sph/obstacle_K/wrench and /sph/obstacle_K/pose in the
+    cloud's participant, handed to run(). (Publishers and loop stand
+    in.)"""
     made, given = [], []
 
     class Publisher:
@@ -236,11 +282,15 @@ def test_main_makes_a_wrench_publisher_per_obstacle(slab_tank, monkeypatch):
         def matched(self):
             return 1
 
-    def fake_run(world, pub, boundary_pub, *args, wrench_pubs=(), **kw):
+    def fake_run(world, pub, boundary_pub, *args, wrench_pubs=(),
+                 pose_pubs=(), **kw):
         given.extend(wrench_pubs)
+        given.extend(pose_pubs)
         return 0
     monkeypatch.setattr(dds, "DdsPublisher", Publisher)
     monkeypatch.setattr(dds, "run", fake_run)
     assert dds.main([str(slab_tank)]) == 0
-    assert made[-1] == ("/sph/obstacle_1/wrench", dds.WrenchStamped_)
-    assert len(given) == 1 and given[0].participant == "the cloud's"
+    assert made[-2:] == [("/sph/obstacle_1/wrench", dds.WrenchStamped_),
+                         ("/sph/obstacle_1/pose", dds.PoseStamped_)]
+    assert len(given) == 2
+    assert all(g.participant == "the cloud's" for g in given)

@@ -58,6 +58,13 @@ def test_rviz_matches_the_node():
     assert wrench["Topic"]["Value"] == "/" + d.wrench_topic.format(k=1)
     for key in ("Reliability Policy", "Durability Policy"):
         assert wrench["Topic"][key] == fluid["Topic"][key]
+    # and its pose, as axes at the box's centre, the same QoS
+    pose = displays["Obstacle 1 pose"]
+    assert pose["Class"] == "rviz_default_plugins/Pose"
+    assert pose["Topic"]["Value"] == "/" + d.pose_topic.format(k=1)
+    assert pose["Shape"] == "Axes"
+    for key in ("Reliability Policy", "Durability Policy"):
+        assert pose["Topic"][key] == fluid["Topic"][key]
 
 
 def test_static_transform_turns_y_up_into_z_up():

@@ -28,7 +28,7 @@ from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy,  # noqa: E402
                        QoSPolicyKind, QoSProfile, ReliabilityPolicy)
-from geometry_msgs.msg import WrenchStamped  # noqa: E402
+from geometry_msgs.msg import PoseStamped, WrenchStamped  # noqa: E402
 from sensor_msgs.msg import PointCloud2, PointField  # noqa: E402
 from std_srvs.srv import SetBool, Trigger  # noqa: E402
 
@@ -397,29 +397,50 @@ def test_dynamic_walls_boundary_follows(bridge, hydro, tmp_path):
     assert pts["pressure"].max() > 0        # pressed by the fluid
 
 
+def _obstacle_messages(bridge, scene, msgtype, topic, count=10):
+    """The first count messages of msgtype on topic from a node on scene,
+    each of whose stamps a cloud it received also has (a message's cloud
+    may come after it: each topic keeps its own order only)."""
+    node, probe, ex = bridge(scene=str(scene), publish_rate=50.0,
+                             steps_per_publish=20, reliability="reliable")
+    clouds, got = [], []
+    probe.create_subscription(PointCloud2, "/sph/particles", clouds.append,
+                              _qos(reliable=True, depth=100))
+    probe.create_subscription(msgtype, topic, got.append,
+                              _qos(reliable=True, depth=100))
+    assert spin_until(ex, lambda: len(got) >= count)
+    got = got[:count]
+    stamps = {(m.header.stamp.sec, m.header.stamp.nanosec) for m in got}
+    assert spin_until(ex, lambda: stamps <= {
+        (c.header.stamp.sec, c.header.stamp.nanosec) for c in clouds})
+    assert all(m.header.frame_id == "sph" for m in got)
+    return got
+
+
 def test_obstacle_wrench(bridge, slab_tank):
     """A scene's obstacle gets its WrenchStamped over DDS with each cloud,
     stamped as the cloud: the water resting on the slab presses it down,
     and its torque about the frame's origin is about the slab's centre
     x = 0.15 m times that force (lever arm within the slab's half length
     0.1 m plus the kernel's reach 0.02 m)."""
-    node, probe, ex = bridge(scene=str(slab_tank), publish_rate=50.0,
-                             steps_per_publish=20, reliability="reliable")
-    clouds, wrenches = [], []
-    probe.create_subscription(PointCloud2, "/sph/particles", clouds.append,
-                              _qos(reliable=True, depth=100))
-    probe.create_subscription(WrenchStamped, "/sph/obstacle_1/wrench",
-                              wrenches.append, _qos(reliable=True, depth=100))
-    assert spin_until(ex, lambda: len(wrenches) >= 10)
-    last = wrenches[9]
-    assert last.header.frame_id == "sph"
-    # its cloud may come after it (each topic keeps its own order only)
-    stamp = (last.header.stamp.sec, last.header.stamp.nanosec)
-    assert spin_until(ex, lambda: stamp in {
-        (c.header.stamp.sec, c.header.stamp.nanosec) for c in clouds})
+    last = _obstacle_messages(bridge, slab_tank, WrenchStamped,
+                              "/sph/obstacle_1/wrench")[-1]
     f, t = last.wrench.force, last.wrench.torque
     assert f.y < 0 and f.z == 0 and t.x == 0 and t.y == 0
     assert abs(t.z - 0.15 * f.y) <= 0.12 * np.hypot(f.x, f.y)
+
+
+def test_floating_obstacle_pose(bridge, floating_box):
+    """A floating box's PoseStamped over DDS with each cloud, stamped as
+    the cloud: the centre of the scene's box, (0.2, 0.16), moved by where
+    the settling water has carried it (at first down with it:
+    test_binding.test_floating_body), and not turned."""
+    poses = _obstacle_messages(bridge, floating_box, PoseStamped,
+                               "/sph/obstacle_1/pose")
+    p, q = poses[-1].pose.position, poses[-1].pose.orientation
+    assert p.x == pytest.approx(0.2, abs=1e-12) and p.z == 0
+    assert 0.14 < p.y < 0.16 and poses[0].pose.position.y > p.y
+    assert (q.x, q.y, q.z, q.w) == (0, 0, 0, 1)
 
 
 def test_services_pause_and_reset(bridge):
@@ -699,6 +720,26 @@ def test_cyclonedds_wrench_to_rclpy(ros_env, loopback_dds):
     f, t = m.wrench.force, m.wrench.torque
     assert (f.x, f.y, f.z, t.x, t.y, t.z) == (1.5, -84.25, 0.0, 0.0, 0.0,
                                               -12.625)
+
+
+def test_cyclonedds_pose_to_rclpy(ros_env, loopback_dds):
+    """sph_bridge.dds's obstacle pose (this package's IDL of PoseStamped)
+    reaches a real rclpy subscriber on Fast DDS as
+    geometry_msgs/PoseStamped, every number as sent."""
+    dds = pytest.importorskip("sph_bridge.dds")
+    topic = f"/sph/pose_interop_{os.getpid()}"
+    got = _cyclone_to_rclpy(
+        PoseStamped, topic,
+        lambda: dds.DdsPublisher(topic, domain_id=DOMAIN, depth=10,
+                                 msgtype=dds.PoseStamped_),
+        lambda pub: pub.publish_pose((0.2, 0.15625, -0.5), 3 * 10**9 + 11,
+                                     "sph"), 1)
+    m = got[0]
+    assert (m.header.stamp.sec, m.header.stamp.nanosec) == (3, 11)
+    assert m.header.frame_id == "sph"
+    p, q = m.pose.position, m.pose.orientation
+    assert (p.x, p.y, p.z, q.x, q.y, q.z, q.w) == (0.2, 0.15625, -0.5, 0, 0,
+                                                   0, 1)
 
 
 def test_readme_listener(ros_env, hydro, tmp_path):

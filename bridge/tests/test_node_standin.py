@@ -184,7 +184,11 @@ def standin(monkeypatch):
     module("geometry_msgs.msg",
            WrenchStamped=t["geometry_msgs/msg/WrenchStamped"],
            Wrench=t["geometry_msgs/msg/Wrench"],
-           Vector3=t["geometry_msgs/msg/Vector3"])
+           Vector3=t["geometry_msgs/msg/Vector3"],
+           PoseStamped=t["geometry_msgs/msg/PoseStamped"],
+           Pose=t["geometry_msgs/msg/Pose"],
+           Point=t["geometry_msgs/msg/Point"],
+           Quaternion=t["geometry_msgs/msg/Quaternion"])
     module("builtin_interfaces")
     module("builtin_interfaces.msg", Time=t["builtin_interfaces/msg/Time"])
     module("rosgraph_msgs")
@@ -350,17 +354,24 @@ def test_main_after_a_shutdown_from_outside(standin, hydro, monkeypatch,
 
 
 def test_obstacle_wrench_publishers(standin, slab_tank):
-    """One WrenchStamped publisher per obstacle, sph/obstacle_K/wrench with
-    the cloud's QoS, each tick's message with the cloud's header."""
+    """One WrenchStamped and one PoseStamped publisher per obstacle,
+    sph/obstacle_K/wrench and sph/obstacle_K/pose with the cloud's QoS,
+    each tick's messages with the cloud's header; the fixed slab's pose
+    is the centre of its box, (0.15, 0.06) (conftest.SLAB_TANK)."""
     node = _node(standin, scene_file=str(slab_tank), reliability="reliable")
-    cloud, boundary, wrench = node.publishers
+    cloud, boundary, wrench, pose = node.publishers
     assert wrench.topic == "sph/obstacle_1/wrench"
-    assert wrench.qos is cloud.qos
+    assert pose.topic == "sph/obstacle_1/pose"
+    assert wrench.qos is cloud.qos and pose.qos is cloud.qos
     tick = node.timers[0][1]
     for _ in range(3):
         tick()
-    assert len(wrench.messages) == 3
+    assert len(wrench.messages) == 3 == len(pose.messages)
     assert wrench.messages[-1].header == cloud.messages[-1].header
+    assert pose.messages[-1].header == cloud.messages[-1].header
     f, _ = node.core.world.body_wrench(1)
     assert wrench.messages[-1].wrench.force.y == f[1] < 0
+    p = pose.messages[-1].pose.position
+    assert (p.x, p.y, p.z) == pytest.approx((0.15, 0.06, 0.0), abs=1e-15)
+    assert pose.messages[-1].pose.orientation.w == 1.0
     node.destroy_node()

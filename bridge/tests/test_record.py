@@ -139,6 +139,32 @@ def test_obstacle_wrenches_with_each_cloud(slab_tank, tmp_path):
     assert want[-1][0][1] < 0  # the water presses on the slab
 
 
+def test_obstacle_poses_with_each_cloud(floating_box, tmp_path):
+    """A floating obstacle: a PoseStamped beside each cloud, at its
+    timestamp, read back by rosbags: the centre of the scene's box,
+    (0.2, 0.16), moved by World.body_displacement of that state, and the
+    identity orientation."""
+    from sph_bridge.binding import World
+    n = record(floating_box, tmp_path / "bag", steps=200, every=100)
+    got = messages_by_topic(tmp_path / "bag")
+    clouds, poses = got["/sph/particles"], got["/sph/obstacle_1/pose"]
+    assert len(poses) == len(clouds) == n == 3
+    assert [t for t, _ in poses] == [t for t, _ in clouds]
+    with World(floating_box) as w:
+        want = [w.body_displacement(1)]
+        for _ in range(2):
+            w.step(100)
+            want.append(w.body_displacement(1))
+    for (_, msg), d in zip(poses, want):
+        p, q = msg.pose.position, msg.pose.orientation
+        assert msg.header.frame_id == "sph"
+        np.testing.assert_allclose([p.x, p.y, p.z],
+                                   [0.2 + d[0], 0.16 + d[1], 0], rtol=0,
+                                   atol=1e-15)
+        assert (q.x, q.y, q.z, q.w) == (0, 0, 0, 1)
+    assert want[0][1] == 0 > want[-1][1]  # it sinks with the water first
+
+
 def test_restart_from_a_checkpoint(hydro, tmp_path, capsys):
     """--restart: the bag begins with the checkpoint's state and goes on
     as the saved world did; --steps counts from the checkpoint. A foreign
