@@ -3,7 +3,8 @@
 ** checks; free fall, exact to rounding, and the landing on the floor, in
 ** 2-D and 3-D; a box that lands on a fixed shelf and one that lands on
 ** a floating box; momentum of fluid and body together against gravity
-** and the container's walls; Archimedes' draft of a box of half the
+** and the container's walls, and their energy without viscosity;
+** Archimedes' draft of a box of half the
 ** water's density, by hand; the same bits for any thread count and
 ** across a checkpoint.
 */
@@ -201,6 +202,64 @@ static void test_momentum(void **state)
     sph_world_destroy(w);
 }
 
+/* The energy of fluid and box together, E = K_f + U_f + e_f + M |V|^2 / 2
+** + M g d_y: e_f = sum m (k/rho0) (ln(rho/rho0) + rho0/rho - 1) the
+** state equation's internal energy (pressure clamped at 0 below rho0, so
+** e = 0 there: validation case 4), d the box's displacement. Without
+** viscosity and with the energy-consistent wall pressure (boundary_pressure
+** = conservative, case 4) nothing but the step's error changes E, while
+** the box and the water trade energy as it sinks with the settling water
+** and is lifted again; if the box's force were not minus its share of the
+** boundary terms, that trade would not balance. At 10 mm for 1.5 s
+** (measured: 0.45 J/m traded, E within 0.0042 J/m, 0.93 %). */
+static double fluid_energy(sph_world *w)
+{
+    const double rho0 = 1000, k = 2e5;
+    const int64_t n = sph_world_count(w, SPH_FLUID);
+    double *rho = read_field(w, SPH_FLUID, SPH_FIELD_DENSITY), e = 0.0;
+    sph_stats s;
+    int64_t i;
+    assert_int_equal(sph_world_stats(w, &s, sizeof s), SPH_OK);
+    for (i = 0; i < n; i++) {
+        double r = rho[i] > rho0 ? rho[i] : rho0;
+        e += (s.total_mass / (double)n) * (k / rho0) *
+             (log(r / rho0) + rho0 / r - 1.0);
+    }
+    free(rho);
+    return s.kinetic_energy + s.potential_energy + e;
+}
+
+static void test_energy(void **state)
+{
+    const char *sets[] = {"fluid.viscosity=0", "fluid.boundary_viscosity=0",
+                          "fluid.boundary_pressure=conservative",
+                          "simulation.spacing=0.01"};
+    sph_world *w = make_world(FLOAT, sets, 4, 2);
+    double m, v[3], d[3], e0, eb0 = 0.0, worst = 0.0, traded = 0.0;
+    int n;
+    (void)state;
+    assert_int_equal(sph_world_body_mass(w, 1, &m), SPH_OK);
+    e0 = fluid_energy(w);
+    for (n = 1; sph_world_time(w) < 1.5; n++) {
+        assert_int_equal(sph_world_step(w), SPH_OK);
+        if (n % 20 == 0) {
+            double eb, de;
+            assert_int_equal(sph_world_body_velocity(w, 1, v), SPH_OK);
+            assert_int_equal(sph_world_body_displacement(w, 1, d), SPH_OK);
+            eb = 0.5 * m * (v[0] * v[0] + v[1] * v[1]) + m * G * d[1];
+            de = fabs(fluid_energy(w) + eb - e0 - eb0);
+            worst = de > worst ? de : worst;
+            traded = fabs(eb) > traded ? fabs(eb) : traded;
+        }
+    }
+    print_message("energy traded by the box %.4f J/m, largest change of "
+                  "the total %.5f J/m (%.2f %%)\n", traded, worst,
+                  100.0 * worst / traded);
+    assert_true(traded > 0.2);
+    assert_true(worst < 0.02 * traded);
+    sph_world_destroy(w);
+}
+
 /* Archimedes: at rest the box displaces its own mass, a draft of s =
 ** rho_b H_b / rho0 = 0.03 m. The water: 80 x 30 lattice points less the
 ** 20 x 4 inside the box (centres 0.1325 to 0.1475 m), 0.058 m^2 of
@@ -286,6 +345,7 @@ int main(void)
         cmocka_unit_test(test_free_fall),
         cmocka_unit_test(test_stacking),
         cmocka_unit_test(test_momentum),
+        cmocka_unit_test(test_energy),
         cmocka_unit_test(test_archimedes),
         cmocka_unit_test(test_threads_and_checkpoint),
     };
