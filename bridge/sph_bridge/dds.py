@@ -106,7 +106,8 @@ class Point_(IdlStruct, typename="geometry_msgs::msg::dds_::Point_"):
 
 
 @dataclass
-class Quaternion_(IdlStruct, typename="geometry_msgs::msg::dds_::Quaternion_"):
+class Quaternion_(IdlStruct,
+                  typename="geometry_msgs::msg::dds_::Quaternion_"):
     x: float = 0.0
     y: float = 0.0
     z: float = 0.0
@@ -179,9 +180,9 @@ def cloud_sample(data, stamp_ns: int, frame_id: str) -> PointCloud2_:
 
 class DdsPublisher:
     """A DDS writer of PointCloud2 (or, with msgtype=WrenchStamped_ or
-    PoseStamped_, of wrenches or poses) on a ROS topic, keep-last `depth` (1: a late reader gets
-    the newest cloud; a reliable writer keeps the last `depth` clouds
-    for resending lost fragments)."""
+    PoseStamped_, of wrenches or poses) on a ROS topic, keep-last `depth`
+    (1: a late reader gets the newest cloud; a reliable writer keeps the
+    last `depth` clouds for resending lost fragments)."""
 
     def __init__(self, topic: str = "/sph/particles", reliable: bool = True,
                  domain_id: int = 0, transient_local: bool = False,

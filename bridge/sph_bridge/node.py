@@ -20,9 +20,10 @@ fluid cloud. A scene's obstacles get the fluid's force and torque on them
 with each cloud (geometry_msgs/WrenchStamped on sph/obstacle_K/wrench,
 K = 1, 2, ..., about the frame's origin; the cloud's QoS), and where they
 are (geometry_msgs/PoseStamped on sph/obstacle_K/pose: the centre of the
-box, which moves with a prescribed or floating obstacle; not turned). Services: ~/reset (std_srvs/Trigger: back to the start
-state), ~/pause (std_srvs/SetBool) and ~/save (std_srvs/Trigger: the
-state to the checkpoint file).
+box, which moves with a prescribed or floating obstacle; not turned).
+Services: ~/reset (std_srvs/Trigger: back to the start state), ~/pause
+(std_srvs/SetBool) and ~/save (std_srvs/Trigger: the state to the
+checkpoint file).
 
 All the logic is in core.BridgeCore, tested without ROS; this layer only
 maps it onto rclpy (tests/test_node_standin.py checks the mapping against
