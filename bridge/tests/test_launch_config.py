@@ -132,3 +132,36 @@ def test_launch_defaults_are_the_node_defaults():
         value = text if name in as_text else yaml.load(text)
         p = BridgeParams.from_values({"scene_file": "x.ini", name: value})
         assert getattr(p, name) == getattr(node_default, name), name
+
+
+def test_package_xml_declares_what_the_node_and_launch_use():
+    """Every ROS package the node, its message family and the launch file
+    import (message and service packages, rclpy, launch and the ament
+    index) or start (a Node's package) is an exec_depend of package.xml,
+    so rosdep and colcon install it. (geometry_msgs, for the wrench and
+    pose, was once missing.)"""
+    import xml.etree.ElementTree as ET
+    root = ET.parse(BRIDGE / "package.xml").getroot()
+    declared = {e.text for e in root.iter("exec_depend")}
+    runtime = {"rclpy", "launch", "launch_ros", "ament_index_python"}
+    used = set()
+    for path in (BRIDGE / "sph_bridge" / "node.py",
+                 BRIDGE / "sph_bridge" / "pointcloud.py",
+                 BRIDGE / "launch" / "sph.launch.py"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            names = ([a.name for a in node.names]
+                     if isinstance(node, ast.Import) else
+                     [node.module] if isinstance(node, ast.ImportFrom)
+                     and node.module and node.level == 0 else [])
+            for name in names:
+                parts = name.split(".")
+                if parts[0] in runtime or (len(parts) > 1 and
+                                           parts[1] in ("msg", "srv")):
+                    used.add(parts[0])
+            if isinstance(node, ast.Call):
+                used |= {k.value.value for k in node.keywords
+                         if k.arg == "package" and
+                         isinstance(k.value, ast.Constant)}
+    used.discard(root.findtext("name"))
+    assert {"geometry_msgs", "sensor_msgs", "tf2_ros", "rviz2"} <= used
+    assert used - declared == set()
