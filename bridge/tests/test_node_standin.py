@@ -200,7 +200,7 @@ def standin(monkeypatch):
     # these tests count each tick's steps: its wall-time budget (one
     # period) and the move to a worker after overruns would cut them
     # short on a loaded machine (seen: 1 step of 10 with make validate
-    # running beside); test_core tests the budget and the worker
+    # running beside); test_core tests the move to a worker
     from sph_bridge.core import BridgeCore
     monkeypatch.setattr(BridgeCore, "MAX_TICK_PERIODS", 1e6)
     monkeypatch.setattr(BridgeCore, "OVERRUNS_TO_THREAD", 10**9)
