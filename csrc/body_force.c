@@ -8,8 +8,6 @@
 #include "boundary.h"
 #include "wcsph.h"
 
-#include <math.h>
-
 int32_t sph_world_body_count(const sph_world *w)
 {
     return w && (w->status == SPH_OK || w->status == SPH_ERROR_UNSTABLE)
@@ -98,7 +96,7 @@ int32_t sph_world_body_box(sph_world *w, int32_t body, double lo[3],
     const sph_scene *s;
     double d[3] = {0.0, 0.0, 0.0};
     int32_t rc = check_body(w, body, lo, "sph_world_body_box", "lo"), a;
-    if (rc == SPH_OK && !hi)
+    if (rc == SPH_OK)
         rc = check_body(w, body, hi, "sph_world_body_box", "hi");
     if (rc != SPH_OK)
         return rc;
@@ -113,9 +111,7 @@ int32_t sph_world_body_box(sph_world *w, int32_t body, double lo[3],
         lo[a] = a < w->p.dim ? min[a] + d[a] : 0.0;
         hi[a] = a < w->p.dim ? max[a] + d[a] : 0.0;
         if (a < w->p.dim && w->p.periodic[a]) { /* centre into [lo, hi) */
-            double len = w->p.hi[a] - w->p.lo[a];
-            double shift = len * floor((0.5 * (lo[a] + hi[a]) - w->p.lo[a]) /
-                                       len);
+            double shift = sph__period_shift(&w->p, a, 0.5 * (lo[a] + hi[a]));
             lo[a] -= shift;
             hi[a] -= shift;
         }

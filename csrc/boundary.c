@@ -143,10 +143,8 @@ static void move(sph_world *w)
             double c = (double)w->b0c[i];
             for (a = 0; a < dim; a++) {
                 double x0 = (double)w->b0x[a][i], x = x0 + d[a];
-                if (p->periodic[a]) { /* into [lo, hi) */
-                    double len = p->hi[a] - p->lo[a];
-                    x -= len * floor((x - p->lo[a]) / len);
-                }
+                if (p->periodic[a]) /* into [lo, hi) */
+                    x -= sph__period_shift(p, a, x);
                 c += (double)w->b0n[a][i] * (x - x0);
                 w->bx[a][i] = (sph_real)x;
                 w->bn[a][i] = w->b0n[a][i];

@@ -11,6 +11,8 @@
 
 #include "world.h"
 
+#include <math.h>
+
 /* After sph__geometry_fill (the boundary in creation order, at t = 0):
 ** bins the boundary and computes its volumes; if a body moves, keeps that
 ** state instead, for sph__boundary_place (sph__world_rebin) to place and
@@ -34,5 +36,14 @@ SPH_INTERNAL void sph__body_velocity(const sph_world *w, int32_t body,
 ** container's walls and for translations). */
 SPH_INTERNAL void sph__body_acceleration(const sph_world *w, int32_t body,
                                          double t, double acc[3]);
+/* The whole periods to subtract from x on periodic axis a so that it
+** lies in [lo, hi): where a moving body's particles go, and its box's
+** centre (sph_world_body_box). */
+static inline double sph__period_shift(const sph_params *p, int32_t a,
+                                       double x)
+{
+    double len = p->hi[a] - p->lo[a];
+    return len * floor((x - p->lo[a]) / len);
+}
 
 #endif /* SPH_BOUNDARY_H */

@@ -214,11 +214,14 @@ static void test_momentum(void **state)
 ** (measured: 0.45 J/m traded, E within 0.0042 J/m, 0.93 %). */
 static double fluid_energy(sph_world *w)
 {
-    const double rho0 = 1000, k = 2e5;
     const int64_t n = sph_world_count(w, SPH_FLUID);
     double *rho = read_field(w, SPH_FLUID, SPH_FIELD_DENSITY), e = 0.0;
+    double rho0, k;
     sph_stats s;
     int64_t i;
+    assert_int_equal(sph_world_get_number(w, "fluid.density", &rho0),
+                     SPH_OK);
+    assert_int_equal(sph_world_get_number(w, "fluid.stiffness", &k), SPH_OK);
     assert_int_equal(sph_world_stats(w, &s, sizeof s), SPH_OK);
     for (i = 0; i < n; i++) {
         double r = rho[i] > rho0 ? rho[i] : rho0;
@@ -235,7 +238,7 @@ static void test_energy(void **state)
                           "fluid.boundary_pressure=conservative",
                           "simulation.spacing=0.01"};
     sph_world *w = make_world(FLOAT, sets, 4, 2);
-    double m, v[3], d[3], e0, eb0 = 0.0, worst = 0.0, traded = 0.0;
+    double m, v[3], d[3], e0, worst = 0.0, traded = 0.0;
     int n;
     (void)state;
     assert_int_equal(sph_world_body_mass(w, 1, &m), SPH_OK);
@@ -247,7 +250,7 @@ static void test_energy(void **state)
             assert_int_equal(sph_world_body_velocity(w, 1, v), SPH_OK);
             assert_int_equal(sph_world_body_displacement(w, 1, d), SPH_OK);
             eb = 0.5 * m * (v[0] * v[0] + v[1] * v[1]) + m * G * d[1];
-            de = fabs(fluid_energy(w) + eb - e0 - eb0);
+            de = fabs(fluid_energy(w) + eb - e0); /* eb = 0 at t = 0 */
             worst = de > worst ? de : worst;
             traded = fabs(eb) > traded ? fabs(eb) : traded;
         }
