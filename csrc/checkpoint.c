@@ -122,6 +122,8 @@ static uint64_t boundary_hash(const sph_world *w)
             h = fnv(h, &o->rotates, sizeof o->rotates);
             h = fnv(h, &o->spin, sizeof o->spin);
         }
+        if (o->friction > 0.0) /* after 1.13.0 */
+            h = fnv(h, &o->friction, sizeof o->friction);
     }
     return h;
 }

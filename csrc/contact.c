@@ -5,23 +5,31 @@
 **
 ** Each body is a box: centre c, orientation R, half sides h. A contact is
 ** a corner of one box inside the other (or, for the walls, past a wall's
-** face), with the normal n of the face it went under, from the other
-** body to this one, and its depth. Where the two bodies' points there
-** approach, u = (v_k(p) - v_j(p)).n < 0 with v(p) = V + omega x r, the
-** contact takes the frictionless, inelastic impulse lambda n that stops
-** the approach: lambda = -u / (m_k + m_j), each body's inverse mass along
-** n at its arm r, m = 1/M + (r x n).I^-1 (r x n) with I^-1 = R I^-1 R^T,
-** and 0 for a fixed or prescribed body, which is infinitely heavy here (a
-** frictionless collision of restitution 0: Baraff, Rigid Body Simulation
-** II: Nonpenetration Constraints, SIGGRAPH 2001 course notes). V += lambda
-** n / M and L += r x lambda n, opposite on the other body, so the two keep
-** their momentum and angular momentum and lose energy. Contacts that act
-** together (a face resting on a face, a corner in a wall) share their
-** impulses by projected Gauss-Seidel over all of the body's contacts
-** (Catto, Iterative Dynamics with Temporal Coherence, GDC 2005): each
-** sweep moves a contact's accumulated impulse towards the one that stops
-** its approach, and never below 0, so an impulse that went too far in an
-** earlier sweep is taken back. Then the deepest contact with each body
+** face), with the normal n from the other body to this one and its depth
+** along n. Between two boxes n is the one of the separating axis test:
+** of the faces' normals of both boxes, the one along which they overlap
+** least (Gottschalk, Lin & Manocha, OBBTree, SIGGRAPH 1996, without the
+** edges' axes), so that a box resting on another with their corners in
+** line is held up, not pushed sideways off a corner that lies on both
+** faces. Where the two bodies' points there approach, u = (v_k(p) -
+** v_j(p)).n < 0 with v(p) = V + omega x r, the contact takes the
+** inelastic impulse lambda n that stops the approach: lambda = -u / (m_k
+** + m_j), each body's inverse mass along n at its arm r, m = 1/M + (r x
+** n).I^-1 (r x n) with I^-1 = R I^-1 R^T, and 0 for a fixed or prescribed
+** body, which is infinitely heavy here (a collision of restitution 0:
+** Baraff, Rigid Body Simulation II: Nonpenetration Constraints, SIGGRAPH
+** 2001 course notes). V += lambda n / M and L += r x lambda n, opposite
+** on the other body, so the two keep their momentum and angular momentum
+** and lose energy. With obstacle.friction, Coulomb's law adds an impulse
+** f along the face, |f| <= mu lambda, that stops the points' sliding
+** where it can (rub, below). Contacts that act together (a face resting
+** on a face, a corner in a wall) share their impulses by projected
+** Gauss-Seidel over all of the body's contacts (Catto, Iterative Dynamics
+** with Temporal Coherence, GDC 2005): each sweep moves a contact's
+** accumulated impulse towards the one that stops its approach, and never
+** below 0, so an impulse that went too far in an earlier sweep is taken
+** back; the sweeps go on until no impulse changes by more than SETTLED of
+** the largest, at most SWEEPS. Then the deepest contact with each body
 ** parts them along its normal, shared by their inverse masses, and the
 ** container's inside holds the box (floating.c).
 **
@@ -40,7 +48,9 @@
 #include <string.h>
 
 #define CONTACT_MARGIN 1e-6 /* spacings */
-#define SWEEPS 16
+#define SWEEPS 256          /* at most: until the impulses settle */
+#define SETTLED 1e-13       /* the largest change of an impulse in a sweep,
+                               over the largest impulse */
 #define BATCH 64            /* contacts resolved together */
 
 /* A body as the contacts see it at time t: its box's centre c,
@@ -55,6 +65,7 @@ typedef struct contact {
     int32_t j;             /* the other body, 0: the container's walls */
     double p[3], n[3];     /* where, and the normal from j to k */
     double depth, lambda;  /* under the face [m]; accumulated impulse */
+    double mu, f[3];       /* friction: coefficient, accumulated impulse */
 } contact;
 
 static rigid rigid_of(const sph_world *w, int32_t k, double t)
@@ -115,41 +126,86 @@ static int walled(const sph_world *w, const rigid *b, int32_t e, double s,
     return 0;
 }
 
-/* Appends the corners of box `in` inside box `of` (within margin) to
-** out, the normal that of `of`'s nearest face that is not against a wall
-** (outward), times sign, with the other body j; returns the new count. */
-static int32_t corners_inside(const sph_world *w, double margin,
-                              const rigid *in, const rigid *of, int32_t j,
-                              double sign, contact *out, int32_t count)
+/* Box b's half extent along the unit vector u, sum_e h_e |R_e . u|. */
+static double reach(int32_t dim, const rigid *b, const double u[3])
+{
+    double r = 0.0;
+    int32_t a, e;
+    for (e = 0; e < dim; e++) {
+        double along = 0.0;
+        for (a = 0; a < dim; a++)
+            along += b->R[a][e] * u[a];
+        r += b->half[e] * fabs(along);
+    }
+    return r;
+}
+
+/* The separating axis test of boxes k and j over their faces' normals:
+** the normal n (from j to k) of the one along which they overlap least,
+** faces against a container wall left out. Returns that overlap [m]; <
+** -margin: they are apart along some axis. */
+static double least_overlap(const sph_world *w, const rigid *bk,
+                            const rigid *bj, double margin, double n[3])
 {
     const int32_t dim = w->p.dim;
+    const rigid *boxes[2];
+    double best = HUGE_VAL;
+    int32_t x, e, a;
+    boxes[0] = bk, boxes[1] = bj;
+    for (x = 0; x < 2; x++)
+        for (e = 0; e < dim; e++) {
+            double u[3] = {0.0, 0.0, 0.0}, s = 0.0, overlap, side;
+            for (a = 0; a < dim; a++) {
+                u[a] = boxes[x]->R[a][e];
+                s += (bk->c[a] - bj->c[a]) * u[a];
+            }
+            overlap = reach(dim, bk, u) + reach(dim, bj, u) - fabs(s);
+            if (overlap < -margin)
+                return overlap;
+            side = s < 0.0 ? -1.0 : 1.0;
+            /* j's face towards k, or k's face towards j */
+            if (x == 1 ? walled(w, bj, e, side, margin)
+                       : walled(w, bk, e, -side, margin))
+                continue;
+            if (overlap < best) {
+                best = overlap;
+                for (a = 0; a < 3; a++)
+                    n[a] = side * u[a];
+            }
+        }
+    return best;
+}
+
+/* Appends the corners of box `in` inside box `of` (within margin) to
+** out, with the pair's normal n (from j to k) and the other body j; `in`
+** is k for sign 1, j for sign -1. The depth is the corner's along n past
+** the other box's face across n. Returns the new count. */
+static int32_t corners_inside(const sph_world *w, double margin,
+                              const rigid *in, const rigid *of, int32_t j,
+                              double sign, const double n[3], contact *out,
+                              int32_t count)
+{
+    const int32_t dim = w->p.dim;
+    const double face = reach(dim, of, n);
     int32_t corner, a, b;
     for (corner = 0; corner < (1 << dim); corner++) {
-        double x[3], local[3] = {0.0, 0.0, 0.0}, best = HUGE_VAL;
-        int32_t axis = -1;
+        double x[3], local[3] = {0.0, 0.0, 0.0}, depth = face;
         corner_of(dim, in, corner, x);
         for (b = 0; b < dim; b++) /* R^T (x - c) */
             for (a = 0; a < dim; a++)
                 local[b] += of->R[a][b] * (x[a] - of->c[a]);
-        for (b = 0; b < dim; b++) {
-            double under = of->half[b] - fabs(local[b]);
-            if (!(under > -margin))
+        for (b = 0; b < dim; b++)
+            if (!(of->half[b] - fabs(local[b]) > -margin))
                 break; /* outside */
-            if (under < best &&
-                !walled(w, of, b, local[b] < 0.0 ? -1.0 : 1.0, margin))
-                best = under, axis = b;
-        }
-        if (b < dim || axis < 0)
+        if (b < dim)
             continue;
+        for (a = 0; a < dim; a++)
+            depth -= sign * (x[a] - of->c[a]) * n[a];
         memset(&out[count], 0, sizeof out[count]);
         out[count].j = j;
-        for (a = 0; a < 3; a++) {
-            out[count].p[a] = x[a];
-            out[count].n[a] = a < dim ? sign * of->R[a][axis] *
-                                            (local[axis] < 0.0 ? -1.0 : 1.0)
-                                      : 0.0;
-        }
-        out[count++].depth = best > 0.0 ? best : 0.0;
+        memcpy(out[count].p, x, sizeof x);
+        memcpy(out[count].n, n, sizeof out[count].n);
+        out[count++].depth = depth > 0.0 ? depth : 0.0;
     }
     return count;
 }
@@ -197,18 +253,26 @@ static int32_t gather(const sph_world *w, int32_t k, double t,
     const rigid bk = rigid_of(w, k, t);
     int32_t count = 0;
     for (; *from < w->nbodies && count + each <= BATCH; (*from)++) {
-        const int32_t j = *from;
+        const int32_t j = *from, first = count;
+        const double mu = sph__contact_friction(w, k, j);
+        int32_t c;
         rigid bj;
         if (j == 0) {
             if (sph__body_turns(w, k))
                 count = wall_contacts(w, &bk, margin, out, count);
-            continue;
+        } else if (pairs(w, k, j)) {
+            double n[3], overlap;
+            bj = rigid_of(w, j, t);
+            overlap = least_overlap(w, &bk, &bj, margin, n);
+            if (overlap < -margin || overlap == HUGE_VAL)
+                continue; /* apart, or only walled faces between */
+            count = corners_inside(w, margin, &bk, &bj, j, 1.0, n, out,
+                                   count);
+            count = corners_inside(w, margin, &bj, &bk, j, -1.0, n, out,
+                                   count);
         }
-        if (!pairs(w, k, j))
-            continue;
-        bj = rigid_of(w, j, t);
-        count = corners_inside(w, margin, &bk, &bj, j, 1.0, out, count);
-        count = corners_inside(w, margin, &bj, &bk, j, -1.0, out, count);
+        for (c = first; c < count; c++)
+            out[c].mu = mu;
     }
     return count;
 }
@@ -241,49 +305,166 @@ static void push_body(sph_world *w, int32_t j, const rigid *b,
     sph__body_inverse_inertia(w, j, w->spins[j].L, w->spins[j].omega);
 }
 
-/* One projected Gauss-Seidel pass over the contacts of body k. */
-static void sweep(sph_world *w, int32_t k, double t, contact *cs,
-                  int32_t count)
+/* The velocity of body k's point p less body j's, at the arms rk, rj. */
+static void relative_velocity(const rigid *bk, const rigid *bj,
+                              const double p[3], double rk[3], double rj[3],
+                              double u[3])
 {
+    double wk[3], wj[3];
+    int32_t a;
+    for (a = 0; a < 3; a++) {
+        rk[a] = p[a] - bk->c[a];
+        rj[a] = p[a] - bj->c[a];
+    }
+    cross(bk->omega, rk, wk);
+    cross(bj->omega, rj, wj);
+    for (a = 0; a < 3; a++)
+        u[a] = bk->v[a] + wk[a] - bj->v[a] - wj[a];
+}
+
+/* Friction's impulse J on body j (>= 1) at its arm r. */
+static void push_along(sph_world *w, int32_t j, const rigid *b,
+                       const double r[3], const double J[3])
+{
+    double rj[3];
+    int32_t a;
+    for (a = 0; b->inv_mass > 0.0 && a < 3; a++)
+        w->floats[j].v[a] += J[a] * b->inv_mass;
+    if (!b->turns)
+        return;
+    cross(r, J, rj);
+    for (a = 0; a < 3; a++)
+        w->spins[j].L[a] += rj[a];
+    sph__body_inverse_inertia(w, j, w->spins[j].L, w->spins[j].omega);
+}
+
+/* Coulomb's friction at contact x, after its normal impulse: moves its
+** accumulated impulse f along the face by the one that stops the sliding
+** there, -u_t / m_t with m_t the two bodies' inverse mass along u_t, then
+** back onto the disc |f| <= mu lambda (Catto 2005's friction, with the
+** sliding direction as the tangent). Returns the largest change of f. */
+static double rub(sph_world *w, int32_t k, double t, contact *x)
+{
+    const rigid bk = rigid_of(w, k, t), bj = rigid_of(w, x->j, t);
+    const double cap = x->mu * x->lambda;
+    double rk[3], rj[3], u[3], f[3], df[3], tdir[3], rn[3];
+    double un = 0.0, slip = 0.0, size = 0.0;
+    int32_t a;
+    relative_velocity(&bk, &bj, x->p, rk, rj, u);
+    for (a = 0; a < 3; a++)
+        un += u[a] * x->n[a];
+    for (a = 0; a < 3; a++) {
+        u[a] -= un * x->n[a];
+        slip += u[a] * u[a];
+    }
+    slip = sqrt(slip);
+    memcpy(f, x->f, sizeof f);
+    if (slip > 0.0) {
+        double m;
+        for (a = 0; a < 3; a++)
+            tdir[a] = u[a] / slip;
+        m = inverse_mass_at(w, k, &bk, rk, tdir, rn) +
+            inverse_mass_at(w, x->j, &bj, rj, tdir, rn);
+        for (a = 0; a < 3; a++)
+            f[a] -= slip / m * tdir[a];
+    }
+    for (a = 0; a < 3; a++)
+        size += f[a] * f[a];
+    size = sqrt(size);
+    for (a = 0; size > cap && a < 3; a++)
+        f[a] *= cap / size;
+    for (a = 0; a < 3; a++)
+        df[a] = f[a] - x->f[a];
+    if (df[0] == 0.0 && df[1] == 0.0 && df[2] == 0.0)
+        return 0.0;
+    push_along(w, k, &bk, rk, df);
+    for (a = 0; a < 3; a++)
+        df[a] = -df[a];
+    if (x->j > 0)
+        push_along(w, x->j, &bj, rj, df);
+    memcpy(x->f, f, sizeof f);
+    return fmax(fabs(df[0]), fmax(fabs(df[1]), fabs(df[2])));
+}
+
+/* One projected Gauss-Seidel pass over the contacts of body k: each
+** contact's normal impulse, then its friction. Returns the largest change
+** of an impulse over the largest impulse (0: none changed). */
+static double sweep(sph_world *w, int32_t k, double t, contact *cs,
+                    int32_t count)
+{
+    double moved = 0.0, most = 0.0;
     int32_t c, a;
     for (c = 0; c < count; c++) {
         contact *x = &cs[c];
         const rigid bk = rigid_of(w, k, t), bj = rigid_of(w, x->j, t);
-        double rk[3], rj[3], wk[3], wj[3], rnk[3], rnj[3], back[3];
+        double rk[3], rj[3], uv[3], rnk[3], rnj[3], back[3];
         double u = 0.0, lambda;
-        for (a = 0; a < 3; a++) {
-            rk[a] = x->p[a] - bk.c[a];
-            rj[a] = x->p[a] - bj.c[a];
-        }
-        cross(bk.omega, rk, wk);
-        cross(bj.omega, rj, wj);
+        relative_velocity(&bk, &bj, x->p, rk, rj, uv);
         for (a = 0; a < 3; a++)
-            u += (bk.v[a] + wk[a] - bj.v[a] - wj[a]) * x->n[a];
+            u += uv[a] * x->n[a];
         lambda = x->lambda - u / (inverse_mass_at(w, k, &bk, rk, x->n, rnk) +
                                   inverse_mass_at(w, x->j, &bj, rj, x->n,
                                                   rnj));
         if (lambda < 0.0)
             lambda = 0.0; /* contacts push, never pull */
-        if (lambda == x->lambda)
+        if (lambda != x->lambda) {
+            moved = fmax(moved, fabs(lambda - x->lambda));
+            push_body(w, k, &bk, x->n, rnk, lambda - x->lambda);
+            for (a = 0; a < 3; a++)
+                back[a] = -x->n[a], rnj[a] = -rnj[a];
+            if (x->j > 0)
+                push_body(w, x->j, &bj, back, rnj, lambda - x->lambda);
+            x->lambda = lambda;
+        }
+        if (x->mu > 0.0)
+            moved = fmax(moved, rub(w, k, t, x));
+        most = fmax(most, x->lambda);
+    }
+    return moved > 0.0 ? moved / most : 0.0;
+}
+
+/* After the sweeps, friction's impulse f of each contact also moves its
+** bodies by dt f / M, as if it had acted before the step's move, so that
+** a box that static friction holds stays put rather than creep by its
+** step's slide, g dt^2 a step on a slope (the parting push out of the
+** other body does as much across the face). That move changes the
+** bodies' angular momentum about the origin by dt f x (V_k - V_j), of
+** the order of the step. */
+static void slip_back(sph_world *w, int32_t k, double dt, const contact *cs,
+                      int32_t count)
+{
+    int32_t c, a;
+    for (c = 0; c < count; c++) {
+        const contact *x = &cs[c];
+        const sph_float_body *fj = x->j > 0 ? &w->floats[x->j] : NULL;
+        if (!(x->mu > 0.0))
             continue;
-        push_body(w, k, &bk, x->n, rnk, lambda - x->lambda);
-        for (a = 0; a < 3; a++)
-            back[a] = -x->n[a], rnj[a] = -rnj[a];
-        if (x->j > 0)
-            push_body(w, x->j, &bj, back, rnj, lambda - x->lambda);
-        x->lambda = lambda;
+        for (a = 0; a < w->p.dim; a++) {
+            w->floats[k].d[a] += dt * x->f[a] / w->floats[k].mass;
+            if (fj && fj->mass > 0.0)
+                w->floats[x->j].d[a] -= dt * x->f[a] / fj->mass;
+        }
     }
 }
 
-void sph__contact_impulses(sph_world *w, int32_t k, double t)
+void sph__contact_impulses(sph_world *w, int32_t k, double t, double dt)
 {
     contact cs[BATCH];
     int32_t from = 0, count, s;
     while (from < w->nbodies) {
         count = gather(w, k, t, &from, cs);
-        for (s = 0; count > 0 && s < SWEEPS; s++)
-            sweep(w, k, t, cs, count);
+        for (s = 0; s < SWEEPS && count > 0; s++)
+            if (!(sweep(w, k, t, cs, count) > SETTLED))
+                break;
+        slip_back(w, k, dt, cs, count);
     }
+}
+
+double sph__contact_friction(const sph_world *w, int32_t k, int32_t j)
+{
+    const double mk = w->scene.obstacles[k - 1].friction;
+    const double mj = j > 0 ? w->scene.obstacles[j - 1].friction : 0.0;
+    return mk > mj ? mk : mj;
 }
 
 int sph__contact_part(sph_world *w, int32_t k, int32_t j, double t)

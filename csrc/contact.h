@@ -1,16 +1,23 @@
 /*
-** contact.h - contacts of turning bodies: frictionless, inelastic
-** impulses at box corners, shared by projected Gauss-Seidel (contact.c).
+** contact.h - contacts of turning bodies: inelastic impulses at box
+** corners, with Coulomb's friction, shared by projected Gauss-Seidel
+** (contact.c).
 */
 #ifndef SPH_CONTACT_H
 #define SPH_CONTACT_H
 
 #include "world.h"
 
-/* After floating body k's move to time t: the impulses of its contacts
-** with the container's walls (when it turns) and with every obstacle
-** where either of the two turns. */
-SPH_INTERNAL void sph__contact_impulses(sph_world *w, int32_t k, double t);
+/* After floating body k's move over the step dt to time t: the impulses
+** of its contacts with the container's walls (when it turns) and with
+** every obstacle where either of the two turns. */
+SPH_INTERNAL void sph__contact_impulses(sph_world *w, int32_t k, double t,
+                                        double dt);
+/* Coulomb's coefficient of a contact of floating body k with body j (0:
+** the container's walls): the larger obstacle.friction of the two, the
+** walls' 0. */
+SPH_INTERNAL double sph__contact_friction(const sph_world *w, int32_t k,
+                                          int32_t j);
 /* Then parts floating body k from body j (>= 1) along their deepest
 ** contact, if either turns; returns 0 if neither does (the boxes' own
 ** contact is floating.c's). */

@@ -23,8 +23,9 @@
 ** |omega_k| dt about omega_k (a unit quaternion, normalised each step).
 ** In 2-D all of it is about z, theta += dt omega with omega = L / I_z:
 ** exactly the translation's scheme. Its contacts, with the container's
-** walls and with every other obstacle, are frictionless impulses at box
-** corners that turn it too (contact.c).
+** walls and with every other obstacle, are impulses at box corners that
+** turn it too, with Coulomb's friction where obstacle.friction is set
+** (contact.c).
 **
 ** Boundary particles do not push on each other, so contact is between
 ** boxes, after the step's move. Between two boxes neither of which
@@ -33,9 +34,10 @@
 ** towards the other along that axis (an inelastic contact): against a
 ** fixed or prescribed obstacle it takes that one's velocity there;
 ** against a floating one, both move apart in inverse proportion to their
-** masses and take their common velocity, which keeps their momentum.
-** The container's inside stops it last. Bodies are resolved in scene
-** order, so the result does not depend on threads.
+** masses and take their common velocity, which keeps their momentum;
+** with obstacle.friction, Coulomb's friction slows their sliding along
+** the face (slide). The container's inside stops it last. Bodies are
+** resolved in scene order, so the result does not depend on threads.
 */
 #include "floating.h"
 #include "boundary.h"
@@ -213,9 +215,54 @@ static void turn(sph_world *w, int32_t k, const double force[3],
         s->q[a] /= norm;
 }
 
+/* Coulomb's friction of a contact across axis that stopped floating body
+** k's approach to body j (-1: the container's walls, at rest) at the
+** speed `closing`: the two bodies' sliding along the other axes, v_k -
+** v_j there, slows by mu closing at most, so the impulse along the face
+** is at most mu times the one across it, and stops where it is slower
+** (static friction). k takes the share share_k of that change, j the
+** rest, as in the normal contact, which keeps their momentum; each also
+** moves by dt times its change, as if friction had acted before the
+** step's move, so that a box that static friction holds stays put rather
+** than creep by g dt^2 a step (contact.c's slip_back). */
+static void slide(sph_world *w, int32_t k, int32_t j, int32_t axis,
+                  double closing, double share_k, const double vj[3],
+                  double dt)
+{
+    const double mu = sph__contact_friction(w, k, j < 0 ? 0 : j);
+    sph_float_body *fk = &w->floats[k];
+    sph_float_body *fj = j > 0 && w->floats[j].mass > 0.0 ? &w->floats[j]
+                                                           : NULL;
+    double slip[3] = {0.0, 0.0, 0.0}, speed = 0.0, cut;
+    int32_t a;
+    if (!(mu > 0.0))
+        return;
+    for (a = 0; a < w->p.dim; a++)
+        if (a != axis) {
+            slip[a] = fk->v[a] - vj[a];
+            speed += slip[a] * slip[a];
+        }
+    speed = sqrt(speed);
+    if (!(speed > 0.0))
+        return;
+    cut = mu * closing < speed ? mu * closing / speed : 1.0;
+    for (a = 0; a < w->p.dim; a++) {
+        const double change = -cut * slip[a];
+        if (a == axis)
+            continue;
+        fk->v[a] += share_k * change;
+        fk->d[a] += dt * share_k * change;
+        if (fj) {
+            fj->v[a] -= (1.0 - share_k) * change;
+            fj->d[a] -= dt * (1.0 - share_k) * change;
+        }
+    }
+}
+
 /* Pushes floating body k out of body j along the axis of least overlap,
-** if they overlap at time t. */
-static void separate(sph_world *w, int32_t k, int32_t j, double t)
+** if they overlap at time t, the step dt. */
+static void separate(sph_world *w, int32_t k, int32_t j, double t,
+                     double dt)
 {
     sph_float_body *fk = &w->floats[k];
     sph_float_body *fj = w->floats[j].mass > 0.0 ? &w->floats[j] : NULL;
@@ -243,33 +290,44 @@ static void separate(sph_world *w, int32_t k, int32_t j, double t)
         fj->d[axis] -= side * depth * (1.0 - share_k);
     /* side -1: k lies below j along axis, so it closes while v_k > v_j */
     if (side * (fk->v[axis] - vj[axis]) < 0.0) {
+        const double closing = fabs(fk->v[axis] - vj[axis]);
         double common =
             fj ? share_k * vj[axis] + (1.0 - share_k) * fk->v[axis]
                : vj[axis];
         fk->v[axis] = common;
         if (fj)
             fj->v[axis] = common;
+        slide(w, k, j, axis, closing, share_k, vj, dt);
     }
 }
 
-/* Holds floating body k inside the container's inside. */
-static void contain(sph_world *w, int32_t k, double t)
+/* Holds floating body k inside the container's inside (the step dt). A
+** turning body's walls took its velocity's part already, at its corners
+** (contact.c): here it is only moved back inside. */
+static void contain(sph_world *w, int32_t k, double t, double dt)
 {
+    static const double rest[3] = {0.0, 0.0, 0.0};
     sph_float_body *f = &w->floats[k];
+    const int turns = sph__body_turns(w, k);
     double lo[3], hi[3];
     int32_t a;
     box_at(w, k, t, lo, hi);
     for (a = 0; a < w->p.dim; a++) {
         const double cmin = w->scene.container_min[a];
         const double cmax = w->scene.container_max[a];
+        const double v = turns ? 0.0 : f->v[a];
         if (lo[a] < cmin) {
             f->d[a] += cmin - lo[a];
-            if (f->v[a] < 0.0)
+            if (v < 0.0) {
                 f->v[a] = 0.0;
+                slide(w, k, -1, a, -v, 1.0, rest, dt);
+            }
         } else if (hi[a] > cmax) {
             f->d[a] -= hi[a] - cmax;
-            if (f->v[a] > 0.0)
+            if (v > 0.0) {
                 f->v[a] = 0.0;
+                slide(w, k, -1, a, v, 1.0, rest, dt);
+            }
         }
     }
 }
@@ -300,11 +358,11 @@ void sph__floating_advance(sph_world *w, double dt)
     for (k = 1; k < w->nbodies; k++) {
         if (!(w->floats[k].mass > 0.0))
             continue;
-        sph__contact_impulses(w, k, t);
+        sph__contact_impulses(w, k, t, dt);
         for (j = 1; j < w->nbodies; j++)
             if (j != k && !sph__contact_part(w, k, j, t))
-                separate(w, k, j, t);
-        contain(w, k, t);
+                separate(w, k, j, t, dt);
+        contain(w, k, t, dt);
     }
     for (k = 1; k < w->nbodies; k++) {
         sph_float_body *f = &w->floats[k];

@@ -215,8 +215,8 @@ static const key_spec KEYS[] = {
      "A floating obstacle that also turns about its centre (a uniform "
      "box's centre of mass) under the fluid's torque; false = held by "
      "guides, translating only. The container's walls and the other "
-     "obstacles stop its corners by frictionless, inelastic impulses that "
-     "turn it too. "
+     "obstacles stop its corners by inelastic impulses (frictionless "
+     "unless obstacle.friction) that turn it too. "
      "Needs obstacle.density > 0, and a boundary_pressure other than "
      "extrapolated.",
      BOX(rotates)},
@@ -224,6 +224,15 @@ static const key_spec KEYS[] = {
      "Angular velocity at t = 0 about the z axis (counter-clockwise seen "
      "from +z, in 2-D the plane's) of an obstacle that rotates.",
      BOX(spin)},
+    {"obstacle", "friction", KT_NUMBER, "0", 0, INF, 0, 0, ">= 0", "",
+     "Coulomb's coefficient mu of a floating obstacle's contacts with the "
+     "container's walls and the other obstacles (a contact takes the "
+     "larger mu of its two bodies; the walls' is 0): the contact's "
+     "impulse along its face is at most mu times the one across it, and "
+     "stops the sliding where it can (static friction), so a box on a "
+     "slope of tan(angle) < mu stays put. 0 = frictionless. Not the "
+     "fluid's drag on the box, which is fluid.boundary_viscosity.",
+     BOX(friction)},
 
     {"output", "frame_interval", KT_NUMBER, "0.02", 0, INF, 0, 0, ">= 0", "s",
      "Simulated time between VTK frames; 0 = first and last frame only.",
@@ -998,6 +1007,22 @@ static int32_t check_rotating(const sph_scene *s, const sph_scene_box *b,
     return SPH_OK;
 }
 
+/* obstacle.friction acts in contacts with floating obstacles only. */
+static int32_t check_friction(const sph_scene *s, const sph_scene_box *b,
+                              sph_error *err)
+{
+    int32_t k;
+    if (!(b->friction > 0.0))
+        return SPH_OK;
+    for (k = 0; k < s->obstacle_count; k++)
+        if (s->obstacles[k].density > 0.0)
+            return SPH_OK;
+    return sph__fail(err, SPH_ERROR_RANGE,
+                     "%s: obstacle.friction acts only where a floating "
+                     "obstacle (obstacle.density > 0) touches; this scene "
+                     "has none", b->where);
+}
+
 static int32_t cross_check(const sph_scene *s, const char *container_where,
                            sph_error *err)
 {
@@ -1065,6 +1090,8 @@ static int32_t cross_check(const sph_scene *s, const char *container_where,
             rc = check_floating(s, i, err);
         if (rc == SPH_OK)
             rc = check_rotating(s, &s->obstacles[i], err);
+        if (rc == SPH_OK)
+            rc = check_friction(s, &s->obstacles[i], err);
         if (rc != SPH_OK)
             return rc;
     }

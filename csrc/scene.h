@@ -37,6 +37,9 @@ typedef struct sph_scene_box {
     int32_t rotates;        /* 0/1: a floating obstacle also turns under
                                the fluid's torque (floating.c) */
     double spin;            /* rad/s: its angular velocity about z at t = 0 */
+    double friction;        /* Coulomb's coefficient mu of its contacts
+                               with walls and obstacles (contact.c); 0:
+                               frictionless */
     int32_t hydrostatic;    /* 0/1: a fluid block starts compressed to its
                                hydrostatic pressure (geometry.c) */
     char where[SPH_WHERE_SIZE]; /* location of the section, for messages */

@@ -50,9 +50,9 @@ extern "C" {
 #endif
 
 #define SPH_VERSION_MAJOR 1
-#define SPH_VERSION_MINOR 13
+#define SPH_VERSION_MINOR 14
 #define SPH_VERSION_PATCH 0
-#define SPH_VERSION_STRING "1.13.0"
+#define SPH_VERSION_STRING "1.14.0"
 /* MAJOR * 10000 + MINOR * 100 + PATCH; compare with sph_version(). */
 #define SPH_VERSION_NUMBER \
     (SPH_VERSION_MAJOR * 10000 + SPH_VERSION_MINOR * 100 + SPH_VERSION_PATCH)

@@ -277,7 +277,7 @@ static const char *const SCENES[] = {
     "scenes/single_particle_2d.ini",  "scenes/slabs_2d.ini",
     "scenes/dam_break_obstacle_2d.ini", "scenes/dam_break_gate_2d.ini",
     "scenes/wave_flume_2d.ini",       "scenes/floating_box_2d.ini",
-    "scenes/rolling_log_2d.ini",
+    "scenes/rolling_log_2d.ini",      "scenes/debris_2d.ini",
     "tests/validation/scenes/poiseuille_2d.ini",
 };
 
