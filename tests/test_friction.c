@@ -286,7 +286,8 @@ static void test_sticking_impact(void **state)
         double r[2] = {0.0, HUGE_VAL}, lp, wp;
         int c;
         for (c = 0; c < 4; c++) {
-            const double x = (c & 1 ? 0.02 : -0.02), y = (c & 2 ? 0.02 : -0.02);
+            const double x = c & 1 ? 0.02 : -0.02;
+            const double y = c & 2 ? 0.02 : -0.02;
             const double rx = cos(th) * x - sin(th) * y;
             const double ry = sin(th) * x + cos(th) * y;
             if (ry < r[1])
