@@ -285,7 +285,6 @@ static void test_threads_and_checkpoint(void **state)
 {
     const char *sets[] = {"simulation.spacing=0.01"};
     const char *path = "build/tests/floating.bin";
-    sph_world *b;
     double d[3], q[4];
     (void)state;
     check_restart(FLOAT, sets, 1, path, d, q);
@@ -296,10 +295,7 @@ static void test_threads_and_checkpoint(void **state)
     {
         const char *other[] = {"simulation.spacing=0.01",
                                "obstacle.density=600"};
-        b = make_world(FLOAT, other, 2, 1);
-        assert_int_equal(sph_world_restore(b, path), SPH_ERROR_VALUE);
-        assert_non_null(strstr(sph_world_errmsg(b), "walls or obstacles"));
-        sph_world_destroy(b);
+        check_refused(FLOAT, other, 2, path);
     }
     remove(path);
 }

@@ -341,7 +341,7 @@ static double rubbing_boxes(double dt, double *L0)
     char scene[1024];
     sph_world *w;
     double m, I, e0 = HUGE_VAL, worst_p = 0.0, worst_l = 0.0, spun = 0.0;
-    int n, k;
+    int n;
     snprintf(scene, sizeof scene,
              "[simulation]\ndimension = 2\nspacing = 0.01\ntime_step = %g\n"
              "end_time = 1\ngravity = 0 0\n"
@@ -356,23 +356,11 @@ static double rubbing_boxes(double dt, double *L0)
     assert_int_equal(sph_world_body_mass(w, 1, &m), SPH_OK);
     I = m * (0.04 * 0.04 + 0.04 * 0.04) / 12.0;
     for (n = 0; n <= (int)(0.3 / dt + 0.5); n++) {
-        double p[2] = {0.0, 0.0}, L = 0.0, e = 0.0;
+        double p[2], L, e, v[3], omega[3];
         if (n > 0)
             assert_int_equal(sph_world_step(w), SPH_OK);
-        for (k = 1; k <= 2; k++) {
-            double lo[3], hi[3], v[3], omega[3], c[2];
-            assert_int_equal(sph_world_body_box(w, k, lo, hi), SPH_OK);
-            assert_int_equal(sph_world_body_velocity(w, k, v), SPH_OK);
-            assert_int_equal(sph_world_body_angular_velocity(w, k, omega),
-                             SPH_OK);
-            c[0] = 0.5 * (lo[0] + hi[0]), c[1] = 0.5 * (lo[1] + hi[1]);
-            p[0] += m * v[0], p[1] += m * v[1];
-            L += I * omega[2] + m * (c[0] * v[1] - c[1] * v[0]);
-            e += 0.5 * m * (v[0] * v[0] + v[1] * v[1]) +
-                 0.5 * I * omega[2] * omega[2];
-            if (k == 2)
-                spun = fmax(spun, fabs(omega[2]));
-        }
+        pair_totals(w, m, I, p, &L, &e, v, omega);
+        spun = fmax(spun, fabs(omega[2]));
         if (n == 0)
             *L0 = L;
         worst_p = fmax(worst_p, fmax(fabs(p[0]), fabs(p[1])));
@@ -419,15 +407,11 @@ static void test_threads_and_checkpoint(void **state)
         "rotates = true\nspin = 3\nfriction = 0.5\n";
     const char *other[] = {"obstacle.friction=0.4"};
     const char *path = "build/tests/friction.bin";
-    sph_world *b;
     double d[3], q[4];
     (void)state;
     check_restart(scene, NULL, 0, path, d, q);
     assert_true(q[3] != 0.0 && d[1] < -0.004); /* it turned and fell */
-    b = make_world(scene, other, 1, 1);
-    assert_int_equal(sph_world_restore(b, path), SPH_ERROR_VALUE);
-    assert_non_null(strstr(sph_world_errmsg(b), "walls or obstacles"));
-    sph_world_destroy(b);
+    check_refused(scene, other, 1, path);
     remove(path);
 }
 

@@ -446,7 +446,7 @@ static void test_two_boxes(void **state)
     sph_world *w;
     double m, I, L0 = 0.0, e0 = HUGE_VAL, worst_p = 0.0, worst_l = 0.0;
     double kicked = 0.0;
-    int n, k;
+    int n;
     (void)state;
     snprintf(text, sizeof text, "%.*s[obstacle]\nmin = 0.04 0.13\n"
              "max = 0.08 0.17\ndensity = 500\nrotates = true\nspin = 10\n"
@@ -456,23 +456,11 @@ static void test_two_boxes(void **state)
     assert_int_equal(sph_world_body_mass(w, 1, &m), SPH_OK);
     I = m * (0.04 * 0.04 + 0.04 * 0.04) / 12.0;
     for (n = 0; n <= 300; n++) {
-        double p[2] = {0.0, 0.0}, L = 0.0, e = 0.0;
+        double p[2], L, e, v[3], omega[3];
         if (n > 0)
             assert_int_equal(sph_world_step(w), SPH_OK);
-        for (k = 1; k <= 2; k++) {
-            double lo[3], hi[3], v[3], omega[3], c[2];
-            assert_int_equal(sph_world_body_box(w, k, lo, hi), SPH_OK);
-            assert_int_equal(sph_world_body_velocity(w, k, v), SPH_OK);
-            assert_int_equal(sph_world_body_angular_velocity(w, k, omega),
-                             SPH_OK);
-            c[0] = 0.5 * (lo[0] + hi[0]), c[1] = 0.5 * (lo[1] + hi[1]);
-            p[0] += m * v[0], p[1] += m * v[1];
-            L += I * omega[2] + m * (c[0] * v[1] - c[1] * v[0]);
-            e += 0.5 * m * (v[0] * v[0] + v[1] * v[1]) +
-                 0.5 * I * omega[2] * omega[2];
-            if (k == 2)
-                kicked = fmax(kicked, fabs(v[0]));
-        }
+        pair_totals(w, m, I, p, &L, &e, v, omega);
+        kicked = fmax(kicked, fabs(v[0]));
         if (n == 0)
             L0 = L;
         worst_p = fmax(worst_p, fmax(fabs(p[0]), fabs(p[1])));
@@ -804,17 +792,13 @@ static void test_threads_and_checkpoint(void **state)
     const char *fixed[] = {"simulation.spacing=0.01", "obstacle.rotates=false",
                            "obstacle.spin=0"};
     const char *path = "build/tests/rotating.bin";
-    sph_world *b;
     double d[3], q[4];
     (void)state;
     check_restart(FLOAT, iisph, 3, path, d, q);
     assert_true(q[3] != 0.0); /* it turned */
     check_restart(FLOAT, sets, 1, path, d, q);
     assert_true(q[3] != 0.0);
-    b = make_world(FLOAT, fixed, 3, 1);
-    assert_int_equal(sph_world_restore(b, path), SPH_ERROR_VALUE);
-    assert_non_null(strstr(sph_world_errmsg(b), "walls or obstacles"));
-    sph_world_destroy(b);
+    check_refused(FLOAT, fixed, 3, path);
     remove(path);
 }
 

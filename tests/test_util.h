@@ -234,4 +234,39 @@ static inline void check_restart(const char *scene, const char *const *sets,
     sph_world_destroy(b);
 }
 
+/* The checkpoint at path is refused by the world of scene with sets, as
+** a checkpoint of other walls or obstacles; the file stays. */
+static inline void check_refused(const char *scene, const char *const *sets,
+                                 int count, const char *path)
+{
+    sph_world *b = make_world(scene, sets, count, 1);
+    assert_int_equal(sph_world_restore(b, path), SPH_ERROR_VALUE);
+    assert_non_null(strstr(sph_world_errmsg(b), "walls or obstacles"));
+    sph_world_destroy(b);
+}
+
+/* Bodies 1 and 2 of a 2-D world, boxes of mass m and moment of inertia
+** I each: their momentum p, their angular momentum about the origin *L
+** (I omega + c x m V each) and their kinetic energy *e; v2 and omega2 get
+** body 2's velocity and angular velocity. */
+static inline void pair_totals(sph_world *w, double m, double I, double p[2],
+                               double *L, double *e, double v2[3],
+                               double omega2[3])
+{
+    int k;
+    p[0] = p[1] = *L = *e = 0.0;
+    for (k = 1; k <= 2; k++) {
+        double lo[3], hi[3], c[2];
+        assert_int_equal(sph_world_body_box(w, k, lo, hi), SPH_OK);
+        assert_int_equal(sph_world_body_velocity(w, k, v2), SPH_OK);
+        assert_int_equal(sph_world_body_angular_velocity(w, k, omega2),
+                         SPH_OK);
+        c[0] = 0.5 * (lo[0] + hi[0]), c[1] = 0.5 * (lo[1] + hi[1]);
+        p[0] += m * v2[0], p[1] += m * v2[1];
+        *L += I * omega2[2] + m * (c[0] * v2[1] - c[1] * v2[0]);
+        *e += 0.5 * m * (v2[0] * v2[0] + v2[1] * v2[1]) +
+              0.5 * I * omega2[2] * omega2[2];
+    }
+}
+
 #endif
