@@ -323,8 +323,8 @@ static void test_wall(void **state)
 ** it, and it comes to rest on a face, as a box dropped on a corner
 ** does: its roll a multiple of 90 degrees, its centre h = 0.02 m over
 ** the floor. The floor pushes along y alone, so with no friction it
-** never moves along x. Measured at 1.5 s: a face down to 0.002
-** degrees, centre 0.02000 m up, at rest (1e-11 rad/s); without the
+** never moves along x. Measured at 1.5 s: a face down to 0.005
+** degrees, centre 0.02000 m up, at rest (6e-16 rad/s); without the
 ** impulses it lands on its bounding box and spins on at 3 rad/s. */
 static void test_landing(void **state)
 {
@@ -357,7 +357,7 @@ static void test_landing(void **state)
 ** the shelf's top stops its corners as the floor does (test_landing), and
 ** it comes to rest on a face on the shelf, its centre h = 0.02 m above
 ** it, never moving along x. Measured: 0.004 degrees from a face, centre
-** 0.12000 m up, at rest (5e-17 rad/s). */
+** 0.12000 m up, at rest (6e-16 rad/s). */
 static void test_shelf(void **state)
 {
     const char *sets[] = {"simulation.gravity=0 -9.81",
@@ -398,9 +398,10 @@ static void test_shelf(void **state)
 ** the block; it lands on the floor beside it, slides back (no friction)
 ** and stops against the block's side (inelastic), resting on a face:
 ** centre 0.02 m up and 0.02 m from the block. Measured: (0.10000,
-** 0.02000) m, at rest (1e-8 m/s, 6e-11 rad/s); with the block's foot, on
-** the floor, counted as a face a corner can go under, it bounces back
-** off the block at 8.9e-3 m/s. */
+** 0.02000) m, at rest (1e-17 m/s, 6e-16 rad/s). Against the block's
+** side the contact's normal is the side's, as the separating axis test
+** finds (contact.c); stop 33's nearest face, which could be the block's
+** foot on the floor unless a wall excluded it, bounced it back. */
 static void test_edge(void **state)
 {
     const char *sets[] = {"simulation.gravity=0 -9.81",
