@@ -23,9 +23,10 @@
 ** and lose energy. With obstacle.friction, Coulomb's law adds an impulse
 ** f along the face, |f| <= mu lambda, that stops the points' sliding
 ** where it can (rub, below). Contacts that act together (a face resting
-** on a face, a corner in a wall) share their impulses by projected
-** Gauss-Seidel over all of the body's contacts (Catto, Iterative Dynamics
-** with Temporal Coherence, GDC 2005): each sweep moves a contact's
+** on a face, a corner in a wall, a stack) share their impulses by
+** projected Gauss-Seidel over all the floating bodies' contacts at once,
+** each pair's once (Catto, Iterative Dynamics with Temporal Coherence,
+** GDC 2005): each sweep moves a contact's
 ** accumulated impulse towards the one that stops its approach, and never
 ** below 0, so an impulse that went too far in an earlier sweep is taken
 ** back; the sweeps go on until no impulse changes by more than SETTLED of
@@ -51,7 +52,8 @@
 #define SWEEPS 256          /* at most: until the impulses settle */
 #define SETTLED 1e-13       /* the largest change of an impulse in a sweep,
                                over the largest impulse */
-#define BATCH 64            /* contacts resolved together */
+#define BATCH 64            /* one body's contacts with another, at most */
+#define ROOM 65536          /* contacts resolved together, at most */
 
 /* A body as the contacts see it at time t: its box's centre c,
 ** orientation R and half sides, velocity, angular velocity, 1/M (0:
@@ -62,6 +64,7 @@ typedef struct rigid {
 } rigid;
 
 typedef struct contact {
+    int32_t k;             /* the floating body that n pushes */
     int32_t j;             /* the other body, 0: the container's walls */
     double p[3], n[3];     /* where, and the normal from j to k */
     double depth, lambda;  /* under the face [m]; accumulated impulse */
@@ -242,17 +245,25 @@ static int pairs(const sph_world *w, int32_t k, int32_t j)
            (sph__body_turns(w, k) || (j > 0 && sph__body_turns(w, j)));
 }
 
+/* The most contacts a body has with one other, or with the walls: the
+** corners of both boxes, or each corner past d walls. */
+static int32_t each_most(int32_t dim)
+{
+    return dim << dim > 2 << dim ? dim << dim : 2 << dim;
+}
+
 /* Body k's contacts with bodies [*from, ...) (0: the walls first, when k
-** turns), as many whole bodies' as fit in BATCH; *from moves past them.
-** Returns how many. */
+** turns), as many whole bodies' as fit in room; *from moves past them.
+** With `once`, floating bodies before k are left out: their pair with k
+** is theirs. Returns how many. */
 static int32_t gather(const sph_world *w, int32_t k, double t,
-                      int32_t *from, contact *out)
+                      int32_t *from, contact *out, int32_t room, int once)
 {
     const double margin = CONTACT_MARGIN * w->p.dx;
-    const int32_t each = 2 << w->p.dim; /* corners of both boxes */
+    const int32_t each = each_most(w->p.dim);
     const rigid bk = rigid_of(w, k, t);
     int32_t count = 0;
-    for (; *from < w->nbodies && count + each <= BATCH; (*from)++) {
+    for (; *from < w->nbodies && count + each <= room; (*from)++) {
         const int32_t j = *from, first = count;
         const double mu = sph__contact_friction(w, k, j);
         int32_t c;
@@ -260,6 +271,8 @@ static int32_t gather(const sph_world *w, int32_t k, double t,
         if (j == 0) {
             if (sph__body_turns(w, k))
                 count = wall_contacts(w, &bk, margin, out, count);
+        } else if (once && j < k && w->floats[j].mass > 0.0) {
+            continue;
         } else if (pairs(w, k, j)) {
             double n[3], overlap;
             bj = rigid_of(w, j, t);
@@ -272,7 +285,26 @@ static int32_t gather(const sph_world *w, int32_t k, double t,
                                    count);
         }
         for (c = first; c < count; c++)
-            out[c].mu = mu;
+            out[c].k = k, out[c].mu = mu;
+    }
+    return count;
+}
+
+/* The contacts of floating bodies [*body, ...) with the walls and the
+** bodies they pair with, each pair once, as many whole bodies' as fit in
+** room; *body moves past them. Returns how many. */
+static int32_t collect(const sph_world *w, double t, int32_t *body,
+                       contact *out, int32_t room)
+{
+    const int32_t most = each_most(w->p.dim) * w->nbodies;
+    int32_t count = 0;
+    for (; *body < w->nbodies; (*body)++) {
+        int32_t from = 0;
+        if (!(w->floats[*body].mass > 0.0))
+            continue;
+        if (count > 0 && count + most > room)
+            break;
+        count += gather(w, *body, t, &from, out + count, room - count, 1);
     }
     return count;
 }
@@ -343,8 +375,9 @@ static void push_along(sph_world *w, int32_t j, const rigid *b,
 ** there, -u_t / m_t with m_t the two bodies' inverse mass along u_t, then
 ** back onto the disc |f| <= mu lambda (Catto 2005's friction, with the
 ** sliding direction as the tangent). Returns the largest change of f. */
-static double rub(sph_world *w, int32_t k, double t, contact *x)
+static double rub(sph_world *w, double t, contact *x)
 {
+    const int32_t k = x->k;
     const rigid bk = rigid_of(w, k, t), bj = rigid_of(w, x->j, t);
     const double cap = x->mu * x->lambda;
     double rk[3], rj[3], u[3], f[3], df[3], tdir[3], rn[3];
@@ -389,13 +422,13 @@ static double rub(sph_world *w, int32_t k, double t, contact *x)
 /* One projected Gauss-Seidel pass over the contacts of body k: each
 ** contact's normal impulse, then its friction. Returns the largest change
 ** of an impulse over the largest impulse (0: none changed). */
-static double sweep(sph_world *w, int32_t k, double t, contact *cs,
-                    int32_t count)
+static double sweep(sph_world *w, double t, contact *cs, int32_t count)
 {
     double moved = 0.0, most = 0.0;
     int32_t c, a;
     for (c = 0; c < count; c++) {
         contact *x = &cs[c];
+        const int32_t k = x->k;
         const rigid bk = rigid_of(w, k, t), bj = rigid_of(w, x->j, t);
         double rk[3], rj[3], uv[3], rnk[3], rnj[3], back[3];
         double u = 0.0, lambda;
@@ -417,7 +450,7 @@ static double sweep(sph_world *w, int32_t k, double t, contact *cs,
             x->lambda = lambda;
         }
         if (x->mu > 0.0)
-            moved = fmax(moved, rub(w, k, t, x));
+            moved = fmax(moved, rub(w, t, x));
         most = fmax(most, x->lambda);
     }
     return moved > 0.0 ? moved / most : 0.0;
@@ -430,12 +463,13 @@ static double sweep(sph_world *w, int32_t k, double t, contact *cs,
 ** other body does as much across the face). That move changes the
 ** bodies' angular momentum about the origin by dt f x (V_k - V_j), of
 ** the order of the step. */
-static void slip_back(sph_world *w, int32_t k, double dt, const contact *cs,
+static void slip_back(sph_world *w, double dt, const contact *cs,
                       int32_t count)
 {
     int32_t c, a;
     for (c = 0; c < count; c++) {
         const contact *x = &cs[c];
+        const int32_t k = x->k;
         const sph_float_body *fj = x->j > 0 ? &w->floats[x->j] : NULL;
         if (!(x->mu > 0.0))
             continue;
@@ -447,16 +481,28 @@ static void slip_back(sph_world *w, int32_t k, double dt, const contact *cs,
     }
 }
 
-void sph__contact_impulses(sph_world *w, int32_t k, double t, double dt)
+int32_t sph__contact_room(const sph_world *w)
 {
-    contact cs[BATCH];
-    int32_t from = 0, count, s;
-    while (from < w->nbodies) {
-        count = gather(w, k, t, &from, cs);
+    const int64_t one = (int64_t)each_most(w->p.dim) * w->nbodies;
+    const int64_t all = one * w->nbodies;
+    return (int32_t)(all < ROOM ? all : one > ROOM ? one : ROOM);
+}
+
+size_t sph__contact_size(void)
+{
+    return sizeof(contact);
+}
+
+void sph__contact_impulses(sph_world *w, double t, double dt)
+{
+    contact *cs = (contact *)w->contacts;
+    int32_t body = 1, count, s;
+    while (cs && body < w->nbodies) {
+        count = collect(w, t, &body, cs, w->contact_room);
         for (s = 0; s < SWEEPS && count > 0; s++)
-            if (!(sweep(w, k, t, cs, count) > SETTLED))
+            if (!(sweep(w, t, cs, count) > SETTLED))
                 break;
-        slip_back(w, k, dt, cs, count);
+        slip_back(w, dt, cs, count);
     }
 }
 
@@ -475,7 +521,7 @@ int sph__contact_part(sph_world *w, int32_t k, int32_t j, double t)
     rigid bk, bj;
     if (j == 0 || !pairs(w, k, j))
         return 0;
-    count = gather(w, k, t, &from, cs);
+    count = gather(w, k, t, &from, cs, BATCH, 0);
     for (c = 0; c < count && cs[c].j == j; c++)
         if (cs[c].depth > deepest)
             deepest = cs[c].depth, deep = c;

@@ -8,11 +8,16 @@
 
 #include "world.h"
 
-/* After floating body k's move over the step dt to time t: the impulses
-** of its contacts with the container's walls (when it turns) and with
-** every obstacle where either of the two turns. */
-SPH_INTERNAL void sph__contact_impulses(sph_world *w, int32_t k, double t,
-                                        double dt);
+/* After the floating bodies' move over the step dt to time t: the
+** impulses of all their contacts with the container's walls (those that
+** turn) and with every obstacle where either of the two turns, solved
+** together. */
+SPH_INTERNAL void sph__contact_impulses(sph_world *w, double t, double dt);
+/* How many contacts w->contacts holds (sph__contact_size() bytes each):
+** all that the bodies can have, or ROOM (contact.c), at least one body's
+** all. */
+SPH_INTERNAL int32_t sph__contact_room(const sph_world *w);
+SPH_INTERNAL size_t sph__contact_size(void);
 /* Coulomb's coefficient of a contact of floating body k with body j (0:
 ** the container's walls): the larger obstacle.friction of the two, the
 ** walls' 0. */

@@ -355,10 +355,10 @@ void sph__floating_advance(sph_world *w, double dt)
             f->d[a] += dt * f->v[a];
         }
     }
+    sph__contact_impulses(w, t, dt); /* all together */
     for (k = 1; k < w->nbodies; k++) {
         if (!(w->floats[k].mass > 0.0))
             continue;
-        sph__contact_impulses(w, k, t, dt);
         for (j = 1; j < w->nbodies; j++)
             if (j != k && !sph__contact_part(w, k, j, t))
                 separate(w, k, j, t, dt);

@@ -18,6 +18,7 @@
 
 #include "world.h"
 #include "boundary.h"
+#include "contact.h"
 #include "geometry.h"
 #include "integrate.h"
 #include "kernel.h"
@@ -374,6 +375,12 @@ static int allocate(sph_world *w, int64_t nf, int64_t nb)
         !(w->spins = (sph_spin_body *)sph__calloc(
               &w->alloc, (size_t)w->nbodies, sizeof *w->spins)))
         return 0;
+    if (w->spins) {
+        w->contact_room = sph__contact_room(w);
+        if (!(w->contacts = sph__calloc(&w->alloc, (size_t)w->contact_room,
+                                        sph__contact_size())))
+            return 0;
+    }
     if (w->p.extrapolated_wall &&
         !(w->body_ga = (double(*)[3])sph__calloc(
               &w->alloc, (size_t)w->nbodies, sizeof *w->body_ga)))
@@ -599,6 +606,7 @@ void sph_world_destroy(sph_world *w)
     sph__free(&alloc, w->body_ga);
     sph__free(&alloc, w->floats);
     sph__free(&alloc, w->spins);
+    sph__free(&alloc, w->contacts);
     sph__free(&alloc, w->partial);
     sph__scene_free(&w->scene, &alloc);
     sph__free(&alloc, w);

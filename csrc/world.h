@@ -137,6 +137,9 @@ struct sph_world {
                               state of each body k (floating.c) */
     sph_spin_body *spins;  /* rotating obstacles only (else NULL): each
                               body k's turn (floating.c) */
+    void *contacts;        /* rotating obstacles only (else NULL): room
+                              for contact_room contacts (contact.c) */
+    int32_t contact_room;
 
     /* iisph only (NULL for wcsph), in the fluid's slot order */
     sph_real *press;       /* pressure, kept for the next step's start */

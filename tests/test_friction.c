@@ -111,12 +111,10 @@ static double slide(int dim, double phi, double mu, int rotates, int n,
 ** impulses (no turn), the friction's torque balanced by the normal
 ** impulses' difference. Measured after 500 steps: 0.18932047 m at mu =
 ** 0.2 (and 0.42024101 without friction), at rest at mu = 0.5, in 2-D
-** and 3-D, turned < 1e-14 rad, off its line by < 2e-15 m; but the
-** turning 3-D box that slides with friction yaws by 1.8e-6 rad (off its
-** line 6.5e-9 m): its four corners' shares of the floor's load are not
-** fixed by its balance (four contacts, three conditions), and the share
-** Gauss-Seidel settles on is a little uneven, so their friction twists
-** it. */
+** and 3-D, turned < 1e-14 rad, off its line by < 2e-15 m. (Before the
+** container's clamp left turning boxes' velocities alone and friction's
+** move left the sweeps (contact.c), the turning 3-D box sliding with
+** friction yawed by 1.8e-6 rad.) */
 static void test_slope(void **state)
 {
     const int n = 500;
@@ -141,10 +139,7 @@ static void test_slope(void **state)
                     assert_true(fabs(along) < 1e-12);
                 else
                     assert_near(along, hand, 1e-9 * hand);
-                if (dim == 3 && rotates && mu > 0.0 && hand > 0.0)
-                    assert_true(off < 1e-7 && turn < 1e-5); /* below */
-                else
-                    assert_true(off < 1e-12 && turn < 1e-9);
+                assert_true(off < 1e-12 && turn < 1e-9);
             }
 }
 

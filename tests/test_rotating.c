@@ -477,6 +477,53 @@ static void test_two_boxes(void **state)
     sph_world_destroy(w);
 }
 
+/* Three 4 cm boxes of 1000 kg/m^3 in the empty tank, under gravity,
+** each dropped 1 cm onto the one below, the middle one 1 cm right of
+** the lowest and the top one 1.5 cm left of the middle: each centre of
+** mass stands over what holds it, so the column stands. All contacts
+** are solved together (contact.c); solved a body at a time, as in 1.13.0,
+** the column rocked ever more and fell at about 1 s. Measured at 2 s: at
+** rest to 5e-12 m/s and 3e-13 rad/s, not moved along x at all, the
+** centres 0.02, 0.06 and 0.10 m up to 3e-5 m. */
+static void test_column(void **state)
+{
+    char text[2048];
+    const double x0[3] = {0.10, 0.11, 0.095};
+    sph_world *w;
+    int k, n = 0;
+    (void)state;
+    n = snprintf(text, sizeof text, "%.*s",
+                 (int)(strstr(SPIN, "[obstacle]") - SPIN), SPIN);
+    for (k = 0; k < 3; k++)
+        n += snprintf(text + n, sizeof text - (size_t)n,
+                      "[obstacle]\nmin = %.3f %.2f\nmax = %.3f %.2f\n"
+                      "density = 1000\nrotates = true\n", x0[k], 0.05 * k,
+                      x0[k] + 0.04, 0.05 * k + 0.04);
+    {
+        const char *sets[] = {"simulation.gravity=0 -9.81",
+                              "fluid.viscosity=0.01"};
+        w = make_world(text, sets, 2, 1);
+    }
+    while (sph_world_time(w) < 2.0)
+        assert_int_equal(sph_world_step(w), SPH_OK);
+    for (k = 1; k <= 3; k++) {
+        double lo[3], hi[3], v[3], omega[3];
+        assert_int_equal(sph_world_body_box(w, k, lo, hi), SPH_OK);
+        assert_int_equal(sph_world_body_velocity(w, k, v), SPH_OK);
+        assert_int_equal(sph_world_body_angular_velocity(w, k, omega),
+                         SPH_OK);
+        print_message("column, box %d: centre (%.5f, %.5f) m, V (%.1e, "
+                      "%.1e) m/s, omega %.1e rad/s\n", k,
+                      0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), v[0],
+                      v[1], omega[2]);
+        assert_near(0.5 * (lo[0] + hi[0]), x0[k - 1] + 0.02, 1e-9);
+        assert_near(0.5 * (lo[1] + hi[1]), 0.02 + 0.04 * (k - 1), 1e-4);
+        assert_true(fabs(v[0]) < 1e-9 && fabs(v[1]) < 1e-9);
+        assert_true(fabs(omega[2]) < 1e-9);
+    }
+    sph_world_destroy(w);
+}
+
 /* A tank 0.5 m wide with water 0.15 m deep and a box of 500 kg/m^3, its
 ** foot 2 cm under the surface, wide (0.12 m x 0.06 m, centre x 0.25 m)
 ** unless the caller changes it; 5 mm spacing. */
@@ -814,6 +861,7 @@ int main(void)
         cmocka_unit_test(test_shelf),
         cmocka_unit_test(test_edge),
         cmocka_unit_test(test_two_boxes),
+        cmocka_unit_test(test_column),
         cmocka_unit_test(test_angular_momentum),
         cmocka_unit_test(test_metacentre),
         cmocka_unit_test(test_energy),
