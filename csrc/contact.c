@@ -26,10 +26,9 @@
 ** on a face, a corner in a wall, a stack) share their impulses by
 ** projected Gauss-Seidel over all the floating bodies' contacts at once,
 ** each pair's once (Catto, Iterative Dynamics with Temporal Coherence,
-** GDC 2005): each sweep moves a contact's
-** accumulated impulse towards the one that stops its approach, and never
-** below 0, so an impulse that went too far in an earlier sweep is taken
-** back; the sweeps go on until no impulse changes by more than SETTLED of
+** GDC 2005): each sweep moves a contact's accumulated impulse towards
+** the one that stops its approach, and never below 0, so an impulse that
+** went too far in an earlier sweep is taken back; the sweeps go on until no impulse changes by more than SETTLED of
 ** the largest, at most SWEEPS. Then the deepest contact with each body
 ** parts them along its normal, shared by their inverse masses, and the
 ** container's inside holds the box (floating.c).
@@ -419,8 +418,8 @@ static double rub(sph_world *w, double t, contact *x)
     return fmax(fabs(df[0]), fmax(fabs(df[1]), fabs(df[2])));
 }
 
-/* One projected Gauss-Seidel pass over the contacts of body k: each
-** contact's normal impulse, then its friction. Returns the largest change
+/* One projected Gauss-Seidel pass over the contacts cs: each contact's
+** normal impulse, then its friction. Returns the largest change
 ** of an impulse over the largest impulse (0: none changed). */
 static double sweep(sph_world *w, double t, contact *cs, int32_t count)
 {
@@ -469,14 +468,14 @@ static void slip_back(sph_world *w, double dt, const contact *cs,
     int32_t c, a;
     for (c = 0; c < count; c++) {
         const contact *x = &cs[c];
-        const int32_t k = x->k;
-        const sph_float_body *fj = x->j > 0 ? &w->floats[x->j] : NULL;
+        sph_float_body *fk = &w->floats[x->k];
+        sph_float_body *fj = x->j > 0 ? &w->floats[x->j] : NULL;
         if (!(x->mu > 0.0))
             continue;
         for (a = 0; a < w->p.dim; a++) {
-            w->floats[k].d[a] += dt * x->f[a] / w->floats[k].mass;
+            fk->d[a] += dt * x->f[a] / fk->mass;
             if (fj && fj->mass > 0.0)
-                w->floats[x->j].d[a] -= dt * x->f[a] / fj->mass;
+                fj->d[a] -= dt * x->f[a] / fj->mass;
         }
     }
 }

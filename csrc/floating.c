@@ -216,7 +216,7 @@ static void turn(sph_world *w, int32_t k, const double force[3],
 }
 
 /* Coulomb's friction of a contact across axis that stopped floating body
-** k's approach to body j (-1: the container's walls, at rest) at the
+** k's approach to body j (0: the container's walls, at rest) at the
 ** speed `closing`: the two bodies' sliding along the other axes, v_k -
 ** v_j there, slows by mu closing at most, so the impulse along the face
 ** is at most mu times the one across it, and stops where it is slower
@@ -229,7 +229,7 @@ static void slide(sph_world *w, int32_t k, int32_t j, int32_t axis,
                   double closing, double share_k, const double vj[3],
                   double dt)
 {
-    const double mu = sph__contact_friction(w, k, j < 0 ? 0 : j);
+    const double mu = sph__contact_friction(w, k, j);
     sph_float_body *fk = &w->floats[k];
     sph_float_body *fj = j > 0 && w->floats[j].mass > 0.0 ? &w->floats[j]
                                                            : NULL;
@@ -320,13 +320,13 @@ static void contain(sph_world *w, int32_t k, double t, double dt)
             f->d[a] += cmin - lo[a];
             if (v < 0.0) {
                 f->v[a] = 0.0;
-                slide(w, k, -1, a, -v, 1.0, rest, dt);
+                slide(w, k, 0, a, -v, 1.0, rest, dt);
             }
         } else if (hi[a] > cmax) {
             f->d[a] -= hi[a] - cmax;
             if (v > 0.0) {
                 f->v[a] = 0.0;
-                slide(w, k, -1, a, v, 1.0, rest, dt);
+                slide(w, k, 0, a, v, 1.0, rest, dt);
             }
         }
     }
